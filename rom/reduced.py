@@ -1,0 +1,107 @@
+"""The reductor (:class:`ModalReductor`) and the reduced structure operator.
+
+Following pyMOR, the reductor is a separate object that turns a full-order structure
+into a reduced one with the same interface (:class:`ttb_env.solver.StructureOperator`).
+"""
+from __future__ import annotations
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
+
+from ttb_env.solver.structure import FullOrderStructure
+
+from .modal import ModalBasis, modal_analysis
+
+
+class ReducedStructure:
+    """Modal coordinates of the FE bridge.
+
+    ``M_r = Phi^T M Phi = I``, ``K_r = Phi^T K Phi = diag(omega^2)``, and
+    ``C_r = Phi^T C Phi`` is the *full* projected damping matrix: the discrete
+    foundation and bearing dampers make it non-diagonal, and it is kept so.
+
+    With ``static_correction`` the residual flexibility ``K^-1 P - Phi Omega^-2 Phi^T P``
+    of fixed-pattern loads ``P`` (pier impact) is added quasi-statically to the
+    displacements, the mode-acceleration correction for the truncated modes.
+    """
+
+    kind = "reduced"
+
+    def __init__(self, full: FullOrderStructure, basis: ModalBasis, static_correction: bool = True):
+        self.fe = full.fe
+        self.basis = basis
+        self.static_correction = bool(static_correction)
+        phi = basis.shapes
+        self._phi = phi
+        self._M = phi.T @ (self.fe.M @ phi)
+        self._K = phi.T @ (self.fe.K @ phi)
+        self._C = phi.T @ (self.fe.C @ phi)
+        self._K_lu = None
+
+    @property
+    def n(self) -> int:
+        return self.basis.n_modes
+
+    @property
+    def M(self) -> np.ndarray:
+        return self._M
+
+    @property
+    def C(self) -> np.ndarray:
+        return self._C
+
+    @property
+    def K(self) -> np.ndarray:
+        return self._K
+
+    def to_generalized(self, f: np.ndarray) -> np.ndarray:
+        return self._phi.T @ f
+
+    def observation(self, S: sp.spmatrix) -> np.ndarray:
+        return np.asarray(S @ self._phi)
+
+    def expand(self, q: np.ndarray) -> np.ndarray:
+        """Physical free-dof vector(s) of modal coordinates ``q``."""
+        return self._phi @ q
+
+    def static_residual(self, P: np.ndarray) -> np.ndarray | None:
+        """Residual static flexibility of the load patterns ``P`` (n_dof x p), or None
+        when the correction is off."""
+        if not self.static_correction:
+            return None
+        if self._K_lu is None:
+            self._K_lu = sla.splu(sp.csc_matrix(self.fe.K))
+        P = np.asarray(P, float).reshape(self.fe.n_dof, -1)
+        exact = self._K_lu.solve(P)
+        modal = self._phi @ ((self._phi.T @ P) / self.basis.omega[:, None] ** 2)
+        return exact - modal
+
+    def describe(self) -> dict:
+        return {"solver": self.kind, "n_dof": self.fe.n_dof, "n_modes": self.n,
+                "cutoff_hz": self.basis.cutoff_hz, "static_correction": self.static_correction}
+
+
+class ModalReductor:
+    """Reduce a full-order structure to its modes below a cutoff (or a count).
+
+    Parameters
+    ----------
+    cutoff_hz : float, optional
+        Keep every mode up to this frequency; default ``max(30 Hz, 1.5 f1, f3)``.
+    n_modes : int, optional
+        Keep the lowest ``n_modes`` instead (overrides ``cutoff_hz``).
+    static_correction : bool
+        Add the residual flexibility of fixed-pattern loads.
+    """
+
+    def __init__(self, cutoff_hz: float | None = None, n_modes: int | None = None,
+                 static_correction: bool = True):
+        self.cutoff_hz = cutoff_hz
+        self.n_modes = n_modes
+        self.static_correction = static_correction
+
+    def reduce(self, full: FullOrderStructure, basis: ModalBasis | None = None) -> ReducedStructure:
+        if basis is None:
+            basis = modal_analysis(full.fe, n_modes=self.n_modes, cutoff_hz=self.cutoff_hz)
+        return ReducedStructure(full, basis, self.static_correction)

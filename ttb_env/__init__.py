@@ -1,0 +1,5 @@
+"""ttb_env: train-track-bridge runability -- the physical world and its environments."""
+from .scenario import Scenario, ScenarioError, load
+
+__version__ = "0.1.0"
+__all__ = ["Scenario", "ScenarioError", "load", "__version__"]

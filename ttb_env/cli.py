@@ -1,0 +1,161 @@
+"""The ``ttb`` command line: ``ttb scenarios``, ``ttb modes``, ``ttb run``.
+
+Every command has ``--help``; ``--json`` prints machine-readable output on stdout.
+Scenario problems exit with status 2 and a one-line message naming the key, before any
+work or any file is written.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+from pathlib import Path
+
+from .scenario import ScenarioError, bundled_scenarios, load, read_raw, schema_rows
+from .solver.newmark import DivergenceError
+
+
+def _add_scenario_args(p: argparse.ArgumentParser) -> None:
+    p.add_argument("scenario", help="bundled scenario name (see 'ttb scenarios') or TOML path")
+    p.add_argument("--set", dest="overrides", action="append", default=[], metavar="KEY=VALUE",
+                   help="override a scenario key, e.g. --set event.peak_force_MN=20 (repeatable)")
+
+
+def cmd_scenarios(args) -> int:
+    if args.keys:
+        rows = schema_rows()
+        if args.json:
+            print(json.dumps({"keys": rows}, indent=2, default=str))
+        else:
+            for r in rows:
+                unit = f" [{r['unit']}]" if r["unit"] else ""
+                allowed = f"  ({r['allowed']})" if r["allowed"] else ""
+                print(f"{r['key']}{unit} = {r['default']!r}{allowed}  {r['doc']}")
+        return 0
+    items = []
+    for name, path in sorted(bundled_scenarios().items()):
+        raw, _ = read_raw(path)
+        items.append({"name": name, "path": str(path),
+                      "description": " ".join(str(raw.get("description", "")).split())})
+    if args.json:
+        print(json.dumps({"scenarios": items}, indent=2))
+    else:
+        for it in items:
+            print(f"{it['name']}\n    {it['description']}")
+    return 0
+
+
+def cmd_modes(args) -> int:
+    from rom import modal_analysis
+
+    from .simulation import compile_bridge
+
+    scen = load(args.scenario, args.overrides)
+    cb = compile_bridge(scen, "full")
+    basis = modal_analysis(cb.fe, n_modes=args.n, cutoff_hz=scen.solver.cutoff_hz or None)
+    table = basis.table()
+    if args.plot:
+        from .output import plot_modes
+        plot_modes(cb.fe, basis, Path(args.plot), args.plot_n, scen.name)
+    if args.json:
+        print(json.dumps({"scenario": scen.name, "n_dof": cb.fe.n_dof,
+                          "cutoff_hz": basis.cutoff_hz, "modes": table}, indent=2))
+    else:
+        print(f"{scen.name}: {cb.fe.n_dof} dof, {basis.n_modes} modes"
+              + (f" up to {basis.cutoff_hz:.2f} Hz" if basis.cutoff_hz else ""))
+        cum = basis.cumulative_fraction
+        print(f"{'mode':>4} {'f [Hz]':>9} {'dominant':>12} {'meff x':>7} {'meff y':>7} "
+              f"{'meff z':>7} {'cum x':>6} {'cum y':>6} {'cum z':>6}")
+        for row, c in zip(table, cum):
+            e = row["effective_mass_fraction"]
+            print(f"{row['index']:>4} {row['frequency_hz']:>9.4f} {row['dominant']:>12} "
+                  f"{e['x']:>7.3f} {e['y']:>7.3f} {e['z']:>7.3f} {c[0]:>6.3f} {c[1]:>6.3f} {c[2]:>6.3f}")
+    return 0
+
+
+def cmd_run(args) -> int:
+    from .simulation import run_bridge
+
+    overrides = list(args.overrides)
+    if args.solver:
+        overrides.append(f"solver.kind='{args.solver}'")
+    scen = load(args.scenario, overrides)       # validation happens before any output
+    run = run_bridge(scen, progress=not args.json and sys.stderr.isatty())
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        from .output import write_histories, write_rail_profiles
+        if run.result is not None:
+            write_histories(run.result, out, run.summary)
+        else:
+            out.mkdir(parents=True, exist_ok=True)
+            (out / "summary.json").write_text(json.dumps(run.summary, indent=2))
+            write_rail_profiles(run.thermal["rail_profiles"], out)
+    if args.plot:
+        from .output import plot_histories, plot_rail_profiles
+        pdir = (out or Path("ttb-plots"))
+        if run.result is not None:
+            plot_histories(run.result, pdir, scen.name)
+        else:
+            plot_rail_profiles(run.thermal["rail_profiles"], pdir, scen.name)
+    if args.json:
+        print(json.dumps(run.summary, indent=2))
+    else:
+        s = run.summary
+        print(f"{s['scenario']}: {s['solver']} order, {s['simulated_time_s']:.3g} s simulated in "
+              f"{s['wall_time_s']:.3g} s")
+        for name, v in s["bridge"]["sensors"].items():
+            d, a = v["peak_disp_m"], v["peak_acc_m_s2"]
+            print(f"  {name:>14}: peak disp x/y/z = {d['x']*1e3:8.3f} {d['y']*1e3:8.3f} "
+                  f"{d['z']*1e3:8.3f} mm   peak acc = {a['x']:7.3f} {a['y']:7.3f} {a['z']:7.3f} m/s2")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = argparse.ArgumentParser(prog="ttb", description="Railway bridge runability toolkit.")
+    sub = p.add_subparsers(dest="command", required=True)
+    s = sub.add_parser("scenarios", help="list the bundled scenarios",
+                       description="List the bundled scenarios, or every scenario key.")
+    s.add_argument("--keys", action="store_true", help="list every scenario key with unit, "
+                   "default and allowed range instead")
+    s.add_argument("--json", action="store_true", help="machine-readable output")
+    s.set_defaults(func=cmd_scenarios)
+
+    m = sub.add_parser("modes", help="natural modes of a scenario bridge",
+                       description="Modal analysis: frequencies, dominant direction and "
+                                   "effective modal mass of each kept mode.")
+    _add_scenario_args(m)
+    m.add_argument("--n", type=int, default=None, help="number of modes (default: the "
+                   "scenario's cutoff rule)")
+    m.add_argument("--json", action="store_true", help="machine-readable output")
+    m.add_argument("--plot", metavar="DIR", help="write mode-shape PNGs into DIR")
+    m.add_argument("--plot-n", type=int, default=6, help="how many modes to plot (default 6)")
+    m.set_defaults(func=cmd_modes)
+
+    r = sub.add_parser("run", help="run a scenario",
+                       description="Run a scenario. With train.enabled=false the bridge "
+                                   "alone responds to the event.")
+    _add_scenario_args(r)
+    r.add_argument("--solver", choices=("reduced", "full"), help="structure operator "
+                   "(default: the scenario's solver.kind)")
+    r.add_argument("--out", metavar="DIR", help="write histories.csv/.json and summary.json")
+    r.add_argument("--json", action="store_true", help="print the JSON summary")
+    r.add_argument("--plot", action="store_true", help="write PNG figures (into --out, or "
+                   "./ttb-plots)")
+    r.set_defaults(func=cmd_run)
+    return p
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except ScenarioError as exc:
+        print(f"ttb: scenario error: {exc}", file=sys.stderr)
+        return 2
+    except DivergenceError as exc:
+        print(f"ttb: {exc}", file=sys.stderr)
+        return 3
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,508 @@
+"""Scenario files: schema, TOML loading, ``--set`` overrides and validation.
+
+A scenario is a TOML file with the tables ``[bridge]`` (with ``[bridge.deck]``,
+``[bridge.pier]``, ``[bridge.foundation]``, ``[bridge.bearing]``, ``[bridge.damping]``),
+``[track]``, ``[train]``, ``[contact]``, ``[event]``, ``[solver]``, ``[[sensors]]`` and a
+top-level ``seed``. The dataclasses below *are* the schema: each field's metadata gives
+its unit, its allowed range or choices and a one-line description, and
+:func:`validate` walks them, so the documentation (``ttb scenarios --keys``), the checks
+and the defaults never drift apart.
+
+Units are SI unless the key says otherwise (``speed_kmh``, ``peak_force_MN``,
+``delta_T_degC``); conversion to SI happens once, in the properties of these classes.
+
+Every problem is reported as a :class:`ScenarioError` that names the dotted key, the
+offending value and what is allowed, before any model is built.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import math
+import tomllib
+import typing
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+from typing import Any
+
+class ScenarioError(ValueError):
+    """A scenario value is missing, unknown, of the wrong type or out of range."""
+
+
+def spec(default=dataclasses.MISSING, *, lo: float | None = None, hi: float | None = None,
+         lo_open: bool = False, choices: tuple | None = None, unit: str = "",
+         doc: str = "", factory=None, length: int | None = None):
+    """A schema field: default, range (``lo`` inclusive unless ``lo_open``), choices,
+    unit and description."""
+    meta = dict(lo=lo, hi=hi, lo_open=lo_open, choices=choices, unit=unit, doc=doc,
+                length=length)
+    if factory is not None:
+        return field(default_factory=factory, metadata=meta)
+    return field(default=default, metadata=meta)
+
+
+# ---------------------------------------------------------------------- bridge
+@dataclass(frozen=True)
+class SectionSpec:
+    """A prismatic member: material and section constants."""
+
+    E_Pa: float = spec(35.2e9, lo=0, lo_open=True, unit="Pa", doc="Young's modulus")
+    nu: float = spec(0.2, lo=0.0, hi=0.5, unit="-", doc="Poisson's ratio (G = E/(2(1+nu)))")
+    rho_kg_m3: float = spec(2500.0, lo=0, lo_open=True, unit="kg/m3", doc="density")
+    A_m2: float = spec(1.0, lo=0, lo_open=True, unit="m2", doc="cross-section area")
+    It_m4: float = spec(1.0, lo=0, lo_open=True, unit="m4", doc="torsion constant")
+    I_vertical_m4: float = spec(
+        1.0, lo=0, lo_open=True, unit="m4",
+        doc="second moment for bending in the vertical plane (deck) / longitudinal "
+            "plane (pier)")
+    I_lateral_m4: float = spec(1.0, lo=0, lo_open=True, unit="m4",
+                               doc="second moment for bending in the lateral plane")
+    added_mass_kg_m: float = spec(0.0, lo=0.0, unit="kg/m",
+                                  doc="non-structural mass (track, ballast, equipment)")
+    depth_m: float = spec(1.0, lo=0, lo_open=True, unit="m",
+                          doc="section depth (thermal gradients)")
+    width_m: float = spec(1.0, lo=0, lo_open=True, unit="m", doc="section width")
+    element_length_m: float = spec(2.0, lo=0, lo_open=True, hi=100.0, unit="m",
+                                   doc="target finite-element length")
+    alpha_T_1_degC: float = spec(1.0e-5, lo=0.0, hi=1e-3, unit="1/degC",
+                                 doc="thermal expansion coefficient")
+
+
+def _six(lo=0.0):
+    return dict(lo=lo, length=6)
+
+
+@dataclass(frozen=True)
+class SpringSpec:
+    """A 6-dof spring-damper in global axes (order x, y, z, rx, ry, rz)."""
+
+    k: list[float] = spec(factory=lambda: [0.0] * 6, unit="N/m | N m/rad",
+                          doc="stiffness per direction (0 = free)", **_six())
+    c: list[float] = spec(factory=lambda: [0.0] * 6, unit="N s/m | N m s/rad",
+                          doc="damping per direction", **_six())
+
+
+@dataclass(frozen=True)
+class DampingSpec:
+    """Rayleigh damping of the members: ``alpha M + beta K``, given directly
+    (``mode = "coefficients"``) or from two frequencies and damping ratios."""
+
+    mode: str = spec("coefficients", choices=("coefficients", "frequencies"), doc="how alpha and beta are set")
+    alpha_1_s: float = spec(0.0, lo=0.0, unit="1/s", doc="mass-proportional coefficient")
+    beta_s: float = spec(0.0, lo=0.0, unit="s", doc="stiffness-proportional coefficient")
+    f1_hz: float = spec(1.0, lo=0, lo_open=True, unit="Hz", doc="first frequency (mode='frequencies')")
+    f2_hz: float = spec(10.0, lo=0, lo_open=True, unit="Hz", doc="second frequency (mode='frequencies')")
+    zeta1: float = spec(0.02, lo=0.0, hi=1.0, unit="-", doc="damping ratio at f1")
+    zeta2: float = spec(0.02, lo=0.0, hi=1.0, unit="-", doc="damping ratio at f2")
+
+    def coefficients(self) -> tuple[float, float]:
+        """(alpha 1/s, beta s)."""
+        if self.mode == "coefficients":
+            return self.alpha_1_s, self.beta_s
+        from .bridge.damping import rayleigh_from_frequencies
+        return rayleigh_from_frequencies(self.f1_hz, self.f2_hz, self.zeta1, self.zeta2)
+
+
+@dataclass(frozen=True)
+class BridgeSpec:
+    type: str = spec("continuous", choices=("continuous", "simply_supported"),
+                     doc="continuous girder on piers, or a single simply supported span")
+    spans_m: list[float] = spec(factory=lambda: [25.0], lo=0, lo_open=True, unit="m",
+                                doc="span lengths, from the start abutment")
+    deck_z_m: float = spec(0.0, unit="m", doc="level of the deck axis")
+    pier_base_z_m: float = spec(0.0, unit="m", doc="level of the pier foundations")
+    fixed_end: str = spec("start", choices=("start", "end", "both"),
+                          doc="abutment(s) that restrain the deck longitudinally")
+    mass: str = spec("consistent", choices=("consistent", "lumped"), doc="mass matrix")
+    deck: SectionSpec = spec(factory=SectionSpec, doc="deck girder")
+    pier: SectionSpec = spec(factory=SectionSpec, doc="piers (foundation to bearing)")
+    foundation: SpringSpec = spec(factory=SpringSpec, doc="pier base to ground springs")
+    bearing: SpringSpec = spec(factory=SpringSpec, doc="pier top to deck bearings")
+    damping: DampingSpec = spec(factory=DampingSpec, doc="Rayleigh damping of members")
+
+    @property
+    def length_m(self) -> float:
+        return float(sum(self.spans_m))
+
+    @property
+    def pier_x_m(self) -> list[float]:
+        """Longitudinal positions of the piers (between spans)."""
+        out, acc = [], 0.0
+        for s in self.spans_m[:-1]:
+            acc += s
+            out.append(acc)
+        return out if self.type == "continuous" else []
+
+
+# ---------------------------------------------------------------------- track/train
+@dataclass(frozen=True)
+class TrackSpec:
+    rail_height_m: float = spec(0.0, lo=0.0, hi=20.0, unit="m",
+                                doc="rail level above the deck axis (rigid offset)")
+    gauge_m: float = spec(1.435, lo=0.5, hi=2.0, unit="m", doc="track gauge")
+    lateral_offset_m: float = spec(0.0, lo=-30.0, hi=30.0, unit="m",
+                                   doc="track centre line offset from the deck axis")
+
+
+@dataclass(frozen=True)
+class TrainSpec:
+    enabled: bool = spec(False, doc="run a train over the bridge (coupled solver)")
+    speed_kmh: float = spec(150.0, lo=0, lo_open=True, hi=600.0, unit="km/h", doc="train speed")
+
+    @property
+    def speed_m_s(self) -> float:
+        return self.speed_kmh / 3.6
+
+
+@dataclass(frozen=True)
+class ContactSpec:
+    profile: str = spec("new", choices=("new", "worn"), doc="wheel-rail profile pair")
+
+
+# ---------------------------------------------------------------------- events
+@dataclass(frozen=True)
+class EventSpec:
+    type: str = spec("none", choices=("none", "barge", "bulb", "csv", "thermal", "moving_force"),
+                     doc="load event on the bridge")
+    peak_force_MN: float = spec(40.0, lo=0, lo_open=True, unit="MN",
+                                doc="impact peak force (5 to 40 MN typical)")
+    pier: int = spec(3, lo=1, doc="impacted pier, numbered from the start abutment")
+    height_m: float = spec(13.0, lo=0.0, unit="m", doc="impact height above the pier base")
+    direction: str = spec("lateral", choices=("lateral", "longitudinal"),
+                          doc="horizontal direction of the impact force (+y or +x)")
+    start_time_s: float = spec(0.5, lo=0.0, unit="s", doc="impact start time")
+    sample_rate_hz: float = spec(50.0, lo=0, lo_open=True, unit="Hz",
+                                 doc="sampling of the default impact shapes")
+    csv: str = spec("", doc="path of a (t, force) CSV file for type='csv'")
+    delta_T_degC: float = spec(0.0, lo=-100.0, hi=100.0, unit="degC",
+                               doc="uniform temperature change (type='thermal')")
+    members: str = spec("all", choices=("all", "deck", "piers"),
+                        doc="members that the uniform change applies to")
+    gradient: str = spec("none", choices=("none", "linear", "exponential"),
+                         doc="vertical temperature gradient through the deck")
+    gradient_delta_T_degC: float = spec(0.0, lo=-100.0, hi=100.0, unit="degC",
+                                        doc="top minus bottom temperature (linear gradient)")
+    T0_degC: float = spec(20.0, lo=-100.0, hi=100.0, unit="degC",
+                          doc="top-surface temperature of T0 exp(-a y) (exponential)")
+    a_1_m: float = spec(5.0, lo=0, lo_open=True, unit="1/m", doc="decay of T0 exp(-a y)")
+    force_kN: float = spec(100.0, lo=0, lo_open=True, unit="kN",
+                           doc="vertical moving force (type='moving_force')")
+    speed_kmh: float = spec(100.0, lo=0, lo_open=True, hi=1000.0, unit="km/h",
+                            doc="speed of the moving force")
+
+    @property
+    def peak_force_N(self) -> float:
+        return self.peak_force_MN * 1e6
+
+
+@dataclass(frozen=True)
+class SolverSpec:
+    kind: str = spec("reduced", choices=("reduced", "full"), doc="structure operator")
+    dt_s: float = spec(0.002, lo=0, lo_open=True, hi=0.1, unit="s", doc="time step")
+    duration_s: float = spec(10.0, lo=0, lo_open=True, hi=3600.0, unit="s",
+                             doc="simulated time of a bridge-only run")
+    cutoff_hz: float = spec(0.0, lo=0.0, unit="Hz",
+                            doc="keep modes up to this frequency (0 = max(30 Hz, 1.5 f1, f3))")
+    n_modes: int = spec(0, lo=0, doc="keep this many modes instead of a cutoff (0 = use cutoff)")
+    static_correction: bool = spec(True, doc="residual-flexibility correction of fixed loads")
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    name: str = spec(doc="sensor name used in outputs")
+    kind: str = spec("deck", choices=("deck", "pier"), doc="where the sensor sits")
+    x_m: float = spec(0.0, lo=0.0, unit="m", doc="deck position (kind='deck')")
+    pier: int = spec(1, lo=1, doc="pier number (kind='pier')")
+    z_m: float = spec(0.0, lo=0.0, unit="m", doc="height above the pier base (kind='pier')")
+
+
+@dataclass(frozen=True)
+class Scenario:
+    name: str = spec("unnamed", doc="scenario name")
+    description: str = spec("", doc="free text, sources and assumptions")
+    seed: int = spec(0, lo=0, doc="seed of every random draw")
+    bridge: BridgeSpec = spec(factory=BridgeSpec)
+    track: TrackSpec = spec(factory=TrackSpec)
+    train: TrainSpec = spec(factory=TrainSpec)
+    contact: ContactSpec = spec(factory=ContactSpec)
+    event: EventSpec = spec(factory=EventSpec)
+    solver: SolverSpec = spec(factory=SolverSpec)
+    sensors: list[SensorSpec] = spec(factory=list, doc="array of tables [[sensors]]")
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+# ---------------------------------------------------------------------- validation
+def _type_name(tp) -> str:
+    return getattr(tp, "__name__", str(tp))
+
+
+def _check_number(key, value, meta, tp):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ScenarioError(f"{key} = {value!r}: expected a {_type_name(tp)}")
+    if tp is int and not float(value).is_integer():
+        raise ScenarioError(f"{key} = {value!r}: expected an integer")
+    v = int(value) if tp is int else float(value)
+    if not math.isfinite(v):
+        raise ScenarioError(f"{key} = {value!r}: must be finite")
+    lo, hi = meta.get("lo"), meta.get("hi")
+    if lo is not None and (v < lo or (meta.get("lo_open") and v == lo)):
+        rng = f"{'>' if meta.get('lo_open') else '>='} {lo:g}" + (f" and <= {hi:g}" if hi is not None else "")
+        raise ScenarioError(f"{key} = {value!r}: must be {rng}{_unit(meta)}")
+    if hi is not None and v > hi:
+        raise ScenarioError(f"{key} = {value!r}: must be <= {hi:g}{_unit(meta)}")
+    return v
+
+
+def _unit(meta):
+    u = meta.get("unit")
+    return f" ({u})" if u and u != "-" else ""
+
+
+def _convert(key: str, value: Any, tp, meta: dict):
+    origin = typing.get_origin(tp)
+    if dataclasses.is_dataclass(tp):
+        if not isinstance(value, dict):
+            raise ScenarioError(f"{key} = {value!r}: expected a table")
+        return _build(tp, value, key)
+    if origin is list:
+        (item,) = typing.get_args(tp)
+        if not isinstance(value, list):
+            raise ScenarioError(f"{key} = {value!r}: expected an array")
+        n = meta.get("length")
+        if n is not None and len(value) != n:
+            raise ScenarioError(f"{key} = {value!r}: expected {n} entries, got {len(value)}")
+        if dataclasses.is_dataclass(item):
+            return [_convert(f"{key}[{i}]", v, item, {}) for i, v in enumerate(value)]
+        if not value and key.endswith("spans_m"):
+            raise ScenarioError(f"{key} = []: at least one span is needed")
+        return [_convert(f"{key}[{i}]", v, item, meta) for i, v in enumerate(value)]
+    if tp in (float, int):
+        return _check_number(key, value, meta, tp)
+    if tp is bool:
+        if not isinstance(value, bool):
+            raise ScenarioError(f"{key} = {value!r}: expected true or false")
+        return value
+    if tp is str:
+        if not isinstance(value, str):
+            raise ScenarioError(f"{key} = {value!r}: expected a string")
+        ch = meta.get("choices")
+        if ch and value not in ch:
+            raise ScenarioError(f"{key} = {value!r}: must be one of {', '.join(map(repr, ch))}")
+        return value
+    raise TypeError(f"unsupported schema type {tp} at {key}")  # pragma: no cover
+
+
+def _build(cls, data: dict, prefix: str = ""):
+    hints = typing.get_type_hints(cls)
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        where = prefix or "top level"
+        raise ScenarioError(f"unknown key '{_join(prefix, unknown[0])}' in {where}; "
+                            f"allowed: {', '.join(sorted(fields))}")
+    kwargs = {}
+    for name, f in fields.items():
+        key = _join(prefix, name)
+        if name in data:
+            kwargs[name] = _convert(key, data[name], hints[name], dict(f.metadata))
+        elif f.default is dataclasses.MISSING and f.default_factory is dataclasses.MISSING:
+            raise ScenarioError(f"{key} is required ({f.metadata.get('doc', '')})")
+    return cls(**kwargs)
+
+
+def _join(prefix: str, name: str) -> str:
+    return f"{prefix}.{name}" if prefix else name
+
+
+def _check_consistency(s: Scenario) -> None:
+    """Cross-field checks: values that are each in range but impossible together."""
+    b = s.bridge
+    if b.type == "continuous" and len(b.spans_m) < 2:
+        raise ScenarioError(f"bridge.spans_m = {b.spans_m}: a continuous bridge needs >= 2 spans "
+                            "(use bridge.type = 'simply_supported' for one)")
+    if b.type == "simply_supported" and len(b.spans_m) != 1:
+        raise ScenarioError(f"bridge.spans_m = {b.spans_m}: a simply supported bridge has exactly one span")
+    n_piers = len(b.pier_x_m)
+    pier_h = b.deck_z_m - b.pier_base_z_m
+    if n_piers and pier_h <= 0:
+        raise ScenarioError(f"bridge.deck_z_m = {b.deck_z_m}: must be above bridge.pier_base_z_m "
+                            f"= {b.pier_base_z_m} (pier height {pier_h:g} m)")
+    if b.damping.mode == "frequencies" and b.damping.f2_hz <= b.damping.f1_hz:
+        raise ScenarioError(f"bridge.damping.f2_hz = {b.damping.f2_hz}: must be > f1_hz = {b.damping.f1_hz}")
+    e = s.event
+    if e.type in ("barge", "bulb", "csv"):
+        if n_piers == 0:
+            raise ScenarioError(f"event.type = '{e.type}': a vessel impact needs a pier, and "
+                                "this bridge has none")
+        if e.pier > n_piers:
+            raise ScenarioError(f"event.pier = {e.pier}: the bridge has piers 1 to {n_piers}")
+        if e.height_m > pier_h:
+            raise ScenarioError(f"event.height_m = {e.height_m}: must be within the pier, "
+                                f"0 to {pier_h:g} m above its base")
+        if e.type == "csv" and not e.csv:
+            raise ScenarioError("event.csv = '': type 'csv' needs the path of a (t, force) file")
+        if e.start_time_s >= s.solver.duration_s:
+            raise ScenarioError(f"event.start_time_s = {e.start_time_s}: must be before the end of "
+                                f"the run, solver.duration_s = {s.solver.duration_s}")
+    if s.solver.dt_s > s.solver.duration_s:
+        raise ScenarioError(f"solver.dt_s = {s.solver.dt_s}: must not exceed solver.duration_s "
+                            f"= {s.solver.duration_s}")
+    names = set()
+    for i, sn in enumerate(s.sensors):
+        key = f"sensors[{i}]"
+        if sn.name in names:
+            raise ScenarioError(f"{key}.name = {sn.name!r}: sensor names must be unique")
+        names.add(sn.name)
+        if sn.kind == "deck" and sn.x_m > b.length_m:
+            raise ScenarioError(f"{key}.x_m = {sn.x_m}: must be on the deck, 0 to {b.length_m:g} m")
+        if sn.kind == "pier":
+            if sn.pier > n_piers:
+                raise ScenarioError(f"{key}.pier = {sn.pier}: the bridge has "
+                                    + (f"piers 1 to {n_piers}" if n_piers else "no piers"))
+            if sn.z_m > pier_h:
+                raise ScenarioError(f"{key}.z_m = {sn.z_m}: must be within the pier, 0 to {pier_h:g} m")
+
+
+def validate(data: dict) -> Scenario:
+    """Validate a raw (TOML-parsed) dictionary and return a :class:`Scenario`."""
+    if not isinstance(data, dict):
+        raise ScenarioError("a scenario must be a TOML table")
+    scen = _build(Scenario, data)
+    _check_consistency(scen)
+    return scen
+
+
+# ---------------------------------------------------------------------- loading
+def bundled_scenarios() -> dict[str, Path]:
+    """Names and paths of the scenarios shipped with the package."""
+    root = resources.files("ttb_env") / "scenarios"
+    return {Path(p.name).stem: Path(str(p)) for p in root.iterdir() if p.name.endswith(".toml")}
+
+
+def parse_override(item: str) -> tuple[str, Any]:
+    """Split ``dotted.key=value``; the value is read as a TOML value (numbers, booleans,
+    arrays, quoted strings) and taken as a bare string when it is not one."""
+    if "=" not in item:
+        raise ScenarioError(f"override {item!r}: expected dotted.key=value")
+    key, raw = item.split("=", 1)
+    key, raw = key.strip(), raw.strip()
+    if not key:
+        raise ScenarioError(f"override {item!r}: empty key")
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw
+    return key, value
+
+
+def apply_overrides(data: dict, overrides: typing.Iterable[str]) -> dict:
+    """Return a copy of ``data`` with each ``dotted.key=value`` set (``sensors[1].x_m``
+    addresses an element of an array of tables)."""
+    data = copy.deepcopy(data)
+    for item in overrides:
+        key, value = parse_override(item)
+        node = data
+        parts = key.split(".")
+        for p in parts[:-1]:
+            node = _child(node, p, key)
+        last = parts[-1]
+        if "[" in last:
+            name, idx = _index(last, key)
+            lst = node.get(name)
+            if not isinstance(lst, list) or idx >= len(lst):
+                raise ScenarioError(f"override {key}: no element {idx} in '{name}'")
+            lst[idx] = value
+        else:
+            node[last] = value
+    return data
+
+
+def _index(part: str, key: str) -> tuple[str, int]:
+    name, _, rest = part.partition("[")
+    try:
+        return name, int(rest.rstrip("]"))
+    except ValueError:
+        raise ScenarioError(f"override {key}: bad index in '{part}'") from None
+
+
+def _child(node: dict, part: str, key: str) -> dict:
+    if "[" in part:
+        name, idx = _index(part, key)
+        lst = node.get(name)
+        if not isinstance(lst, list) or idx >= len(lst):
+            raise ScenarioError(f"override {key}: no element {idx} in '{name}'")
+        return lst[idx]
+    child = node.setdefault(part, {})
+    if not isinstance(child, dict):
+        raise ScenarioError(f"override {key}: '{part}' is not a table")
+    return child
+
+
+def read_raw(name_or_path: str | Path) -> tuple[dict, Path]:
+    """Parse a bundled scenario (by name) or a user file (by path) without validating."""
+    bundled = bundled_scenarios()
+    p = Path(name_or_path)
+    if str(name_or_path) in bundled:
+        p = bundled[str(name_or_path)]
+    elif not p.is_file():
+        raise ScenarioError(f"scenario {str(name_or_path)!r}: not a bundled scenario "
+                            f"({', '.join(sorted(bundled))}) and no such file")
+    try:
+        with open(p, "rb") as fh:
+            return tomllib.load(fh), p
+    except tomllib.TOMLDecodeError as exc:
+        raise ScenarioError(f"scenario file {p}: invalid TOML: {exc}") from None
+
+
+def load(name_or_path: str | Path, overrides: typing.Iterable[str] = ()) -> Scenario:
+    """Load, override and validate a scenario.
+
+    Parameters
+    ----------
+    name_or_path : str or Path
+        A bundled scenario name (see :func:`bundled_scenarios`) or a TOML file path.
+    overrides : iterable of str
+        ``dotted.key=value`` items applied before validation.
+    """
+    data, path = read_raw(name_or_path)
+    data = apply_overrides(data, overrides)
+    scen = validate(data)
+    if scen.event.type == "csv":
+        csv = Path(scen.event.csv)
+        if not csv.is_absolute():
+            csv = (path.parent / csv).resolve() if (path.parent / csv).exists() else csv.resolve()
+        scen = dataclasses.replace(scen, event=dataclasses.replace(scen.event, csv=str(csv)))
+    return scen
+
+
+def schema_rows(cls=Scenario, prefix: str = "") -> list[dict]:
+    """Flat list of every key with its type, default, unit, range and description."""
+    rows = []
+    hints = typing.get_type_hints(cls)
+    for f in dataclasses.fields(cls):
+        tp = hints[f.name]
+        key = _join(prefix, f.name)
+        if dataclasses.is_dataclass(tp):
+            rows += schema_rows(tp, key)
+            continue
+        args = typing.get_args(tp)
+        if typing.get_origin(tp) is list and args and dataclasses.is_dataclass(args[0]):
+            rows += schema_rows(args[0], key + "[]")
+            continue
+        m = f.metadata
+        default = (f.default if f.default is not dataclasses.MISSING else
+                   (f.default_factory() if f.default_factory is not dataclasses.MISSING else None))
+        rng = ""
+        if m.get("choices"):
+            rng = " | ".join(m["choices"])
+        elif m.get("lo") is not None or m.get("hi") is not None:
+            lo = "" if m.get("lo") is None else (f"{m['lo']:g} <" if m.get("lo_open") else f"{m['lo']:g} <=")
+            hi = "" if m.get("hi") is None else f"<= {m['hi']:g}"
+            rng = f"{lo} x {hi}".strip()
+        rows.append(dict(key=key, type=_type_name(typing.get_origin(tp) or tp), default=default,
+                         unit=m.get("unit", ""), allowed=rng, doc=m.get("doc", "")))
+    return rows
+

@@ -1,0 +1,83 @@
+"""Newmark time integration of ``M a + C v + K u = F`` with the effective matrix
+factorised once (sparse LU for the full order, dense LU for modal systems)."""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg as la
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
+
+
+class DivergenceError(RuntimeError):
+    """The integration produced non-finite or runaway values."""
+
+
+@dataclass
+class NewmarkState:
+    """Mutable state: time (s) and generalised displacement, velocity, acceleration."""
+
+    t: float
+    u: np.ndarray
+    v: np.ndarray
+    a: np.ndarray
+
+    @classmethod
+    def at_rest(cls, n: int, t: float = 0.0) -> "NewmarkState":
+        z = np.zeros(n)
+        return cls(t, z.copy(), z.copy(), z.copy())
+
+
+class Newmark:
+    """Implicit Newmark integrator for a fixed time step (average acceleration by
+    default: ``gamma = 1/2``, ``beta = 1/4``, unconditionally stable, no numerical
+    damping).
+
+    Parameters
+    ----------
+    M, C, K : sparse matrix or ndarray
+        System matrices in any consistent units (SI here).
+    dt : float, s
+        Time step.
+    """
+
+    def __init__(self, M, C, K, dt: float, gamma: float = 0.5, beta: float = 0.25):
+        if dt <= 0:
+            raise ValueError(f"dt = {dt}: must be > 0")
+        self.dt, self.gamma, self.beta = float(dt), float(gamma), float(beta)
+        self.M, self.C, self.K = M, C, K
+        self.sparse = sp.issparse(K)
+        self._c0 = 1.0 / (beta * dt**2)
+        self._c1 = gamma / (beta * dt)
+        keff = K + self._c1 * C + self._c0 * M
+        if self.sparse:
+            self._lu = sla.splu(sp.csc_matrix(keff))
+            self._solve = self._lu.solve
+        else:
+            lu = la.lu_factor(np.asarray(keff))
+            self._solve = lambda b: la.lu_solve(lu, b)
+
+    def initial_acceleration(self, state: NewmarkState, f0: np.ndarray) -> None:
+        """Set ``a = M^-1 (f0 - C v - K u)`` (skipped when the right side is zero, which
+        also covers singular lumped mass matrices starting at rest)."""
+        r = f0 - self.C @ state.v - self.K @ state.u
+        if np.any(r):
+            state.a = (sla.spsolve(sp.csc_matrix(self.M), r) if self.sparse
+                       else np.linalg.solve(self.M, r))
+
+    def step(self, state: NewmarkState, f_next: np.ndarray) -> None:
+        """Advance ``state`` by one step in place, with load ``f_next`` at ``t + dt``."""
+        dt, g, b = self.dt, self.gamma, self.beta
+        u, v, a = state.u, state.v, state.a
+        rhs = (f_next + self.M @ (self._c0 * u + v / (b * dt) + (0.5 / b - 1.0) * a)
+               + self.C @ (self._c1 * u + (g / b - 1.0) * v + dt * (0.5 * g / b - 1.0) * a))
+        u1 = self._solve(rhs)
+        a1 = self._c0 * (u1 - u) - v / (b * dt) - (0.5 / b - 1.0) * a
+        v1 = v + dt * ((1.0 - g) * a + g * a1)
+        state.t += dt
+        if not (np.isfinite(u1).all() and np.isfinite(v1).all()):
+            raise DivergenceError(
+                f"integration diverged at t = {state.t:.6g} s (non-finite response); "
+                f"reduce solver.dt_s (now {dt:g} s) or check the model for mechanisms")
+        state.u, state.v, state.a = u1, v1, a1

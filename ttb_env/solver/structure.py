@@ -1,0 +1,78 @@
+"""The structure protocol shared by the full-order FE bridge and the modal ROM.
+
+Solvers see a linear second-order system ``M q'' + C q' + K q = F`` in *generalised*
+coordinates ``q`` together with three maps to and from the physical free dofs of the
+:class:`~ttb_env.bridge.FrameModel`:
+
+- :meth:`to_generalized`: physical nodal load vector(s) -> generalised force;
+- :meth:`observation`: a physical observation matrix (rows over free dofs) -> rows over
+  ``q``;
+- :meth:`static_residual`: for loads of a fixed spatial pattern, the part of the static
+  response that ``q`` cannot represent (zero for the full order).
+
+The full order is the identity; :class:`rom.ReducedStructure` is the modal projection.
+Nothing in ``ttb_env.solver`` needs to know which one it holds.
+"""
+from __future__ import annotations
+
+from typing import Protocol, runtime_checkable
+
+import numpy as np
+import scipy.sparse as sp
+
+from ..bridge.model import FrameModel
+
+
+@runtime_checkable
+class StructureOperator(Protocol):
+    fe: FrameModel
+    kind: str
+
+    @property
+    def n(self) -> int: ...
+    @property
+    def M(self): ...
+    @property
+    def C(self): ...
+    @property
+    def K(self): ...
+    def to_generalized(self, f: np.ndarray) -> np.ndarray: ...
+    def observation(self, S: sp.spmatrix) -> sp.spmatrix | np.ndarray: ...
+    def static_residual(self, P: np.ndarray) -> np.ndarray | None: ...
+
+
+class FullOrderStructure:
+    """The assembled FE model itself: ``q`` are the free dofs."""
+
+    kind = "full"
+
+    def __init__(self, fe: FrameModel):
+        self.fe = fe
+
+    @property
+    def n(self) -> int:
+        return self.fe.n_dof
+
+    @property
+    def M(self):
+        return self.fe.M
+
+    @property
+    def C(self):
+        return self.fe.C
+
+    @property
+    def K(self):
+        return self.fe.K
+
+    def to_generalized(self, f: np.ndarray) -> np.ndarray:
+        return np.asarray(f)
+
+    def observation(self, S: sp.spmatrix) -> sp.spmatrix:
+        return sp.csr_matrix(S)
+
+    def static_residual(self, P: np.ndarray) -> None:
+        return None
+
+    def describe(self) -> dict:
+        return {"solver": self.kind, "n_dof": self.n}
