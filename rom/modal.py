@@ -81,8 +81,10 @@ def _solve(fe: FrameModel, k: int) -> tuple[np.ndarray, np.ndarray]:
         w, v = w[:k], v[:, :k]
     else:
         # shift-invert about a small negative shift: fastest convergence at the lowest
-        # modes, and K - sigma M stays non-singular even for a floating structure
-        w, v = sla.eigsh(fe.K, k=k, M=fe.M, sigma=-1.0, which="LM")
+        # modes, and K - sigma M stays non-singular even for a floating structure. A fixed
+        # start vector (ARPACK's default is random) makes runs bit-reproducible.
+        v0 = np.random.default_rng(0).standard_normal(n)
+        w, v = sla.eigsh(fe.K, k=k, M=fe.M, sigma=-1.0, which="LM", v0=v0)
     order = np.argsort(w)
     return w[order], v[:, order]
 

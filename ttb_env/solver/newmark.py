@@ -56,7 +56,7 @@ class Newmark:
             self._solve = self._lu.solve
         else:
             lu = la.lu_factor(np.asarray(keff))
-            self._solve = lambda b: la.lu_solve(lu, b)
+            self._solve = lambda b: la.lu_solve(lu, b, check_finite=False)
 
     def initial_acceleration(self, state: NewmarkState, f0: np.ndarray) -> None:
         """Set ``a = M^-1 (f0 - C v - K u)`` (skipped when the right side is zero, which

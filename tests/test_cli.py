@@ -1,0 +1,60 @@
+"""The ``ttb`` command line."""
+import json
+
+import pytest
+
+from ttb_env.cli import main
+
+
+@pytest.mark.parametrize("cmd", [[], ["scenarios"], ["modes"], ["run"]])
+def test_every_command_has_help(cmd, capsys):
+    with pytest.raises(SystemExit) as exc:
+        main([*cmd, "--help"])
+    assert exc.value.code == 0
+    assert "usage: ttb" in capsys.readouterr().out
+
+
+def test_scenarios_json(capsys):
+    assert main(["scenarios", "--json"]) == 0
+    names = [s["name"] for s in json.loads(capsys.readouterr().out)["scenarios"]]
+    assert "sea-bridge-ship-impact" in names
+    assert main(["scenarios", "--keys", "--json"]) == 0
+    assert any(r["key"] == "event.peak_force_MN" and r["unit"] == "MN"
+               for r in json.loads(capsys.readouterr().out)["keys"])
+
+
+def test_modes_json_and_plot(tmp_path, capsys):
+    assert main(["modes", "sea-bridge-ship-impact", "--n", "6", "--json", "--plot",
+                 str(tmp_path), "--plot-n", "2"]) == 0
+    modes = json.loads(capsys.readouterr().out)["modes"]
+    assert len(modes) == 6
+    assert set(modes[0]) == {"index", "frequency_hz", "dominant", "effective_mass_fraction"}
+    assert set(modes[0]["effective_mass_fraction"]) == {"x", "y", "z"}
+    assert sorted(p.name for p in tmp_path.glob("*.png")) == ["mode_01.png", "mode_02.png"]
+
+
+def test_run_json_out_and_plot(tmp_path, capsys):
+    out = tmp_path / "run"
+    assert main(["run", "sea-bridge-ship-impact", "--solver", "full", "--set",
+                 "solver.duration_s=2", "--out", str(out), "--json", "--plot"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    assert {"scenario", "solver", "simulated_time_s", "wall_time_s", "bridge"} <= set(s)
+    assert s["solver"] == "full" and s["simulated_time_s"] == pytest.approx(2.0)
+    sensors = s["bridge"]["sensors"]
+    assert set(sensors) == {"deck_x240", "impact_point", "deck_x200", "deck_x280"}
+    assert set(sensors["deck_x240"]) == {"peak_disp_m", "peak_acc_m_s2"}
+    meta = json.loads((out / "histories.json").read_text())
+    header = (out / "histories.csv").read_text().splitlines()[0].split(",")
+    assert header == [c["name"] for c in meta["columns"]]
+    assert "deck_x240.disp_y_m" in header
+    assert (out / "disp_histories.png").stat().st_size > 0
+    assert json.loads((out / "summary.json").read_text())["bridge"] == s["bridge"]
+
+
+def test_run_thermal_writes_rail_profiles(tmp_path, capsys):
+    out = tmp_path / "th"
+    assert main(["run", "sea-bridge-ship-impact", "--set", "event.type='thermal'", "--set",
+                 "event.delta_T_degC=20", "--set", "event.members='piers'", "--out", str(out),
+                 "--plot"]) == 0
+    assert "sea-bridge-ship-impact" in capsys.readouterr().out
+    assert (out / "rail_profiles.csv").exists() and (out / "rail_profiles.png").exists()

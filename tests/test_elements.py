@@ -1,0 +1,83 @@
+"""Element matrices: properties every correct 3D Euler-Bernoulli element must have."""
+import numpy as np
+import pytest
+
+from ttb_env.bridge import BeamSection, FrameBuilder
+from ttb_env.bridge.elements import (local_axes, mass_local, rigid_offset, shape_matrix_local,
+                                     stiffness_local, transformation)
+
+SEC = dict(E=2.1e11, G=8.1e10, A=0.01, Iy=2e-5, Iz=3e-5, J=1e-5)
+
+
+def _global(L=3.0, xi=(0.3, -0.2, 0.5), d=(0.6, 0.7, -0.4), vecxz=(0.1, 0.2, 1.0)):
+    xi = np.array(xi); xj = xi + L * np.array(d) / np.linalg.norm(d)
+    t = transformation(local_axes(xi, xj, vecxz))
+    return xi, xj, t.T @ stiffness_local(**SEC, L=L) @ t
+
+
+def test_stiffness_has_exactly_six_rigid_body_modes():
+    xi, xj, k = _global()
+    assert np.allclose(k, k.T, rtol=0, atol=1e-6 * np.abs(k).max())
+    w = np.linalg.eigvalsh(k)
+    assert np.sum(np.abs(w) < 1e-9 * w.max()) == 6
+    # a rigid rotation about an arbitrary axis produces no force
+    theta = np.array([0.01, -0.02, 0.03])
+    u = np.r_[np.zeros(3), theta, np.cross(theta, xj - xi), theta]
+    assert np.abs(k @ u).max() < 1e-8 * np.abs(k).max()
+
+
+def test_consistent_mass_moves_total_mass_and_is_positive_definite():
+    m = mass_local(100.0, 5.0, 2.0, lumped=False)
+    assert np.allclose(m, m.T)
+    for d in range(3):
+        r = np.zeros(12); r[[d, 6 + d]] = 1.0
+        assert r @ m @ r == pytest.approx(200.0, rel=1e-12)
+    r = np.zeros(12); r[[3, 9]] = 1.0
+    assert r @ m @ r == pytest.approx(10.0, rel=1e-12)
+    # the classic 156/420 coefficient of the Hermite beam (exact Gauss integration)
+    assert m[1, 1] == pytest.approx(156 / 420 * 200.0, rel=1e-12)
+    assert m[2, 4] == pytest.approx(-22 / 420 * 200.0 * 2.0, rel=1e-12)
+    assert np.linalg.eigvalsh(m).min() > 0
+
+
+def test_shape_functions_interpolate_nodes_and_rotations():
+    L = 2.0
+    for xi, node in ((0.0, 0), (1.0, 6)):
+        n = shape_matrix_local(xi, L)
+        assert np.allclose(n[:, node:node + 6], np.eye(6), atol=1e-14)
+    # a rigid rotation rz about node i: v = s * rz, slope rz everywhere
+    u = np.zeros(12); u[5] = u[11] = 0.01; u[7] = 0.01 * L
+    assert np.allclose(shape_matrix_local(0.37, L) @ u, [0, 0.0037 * L / 0.37 * 0.37, 0, 0, 0, 0.01])
+
+
+def test_rigid_offset_maps_twist_to_lateral_motion():
+    # deck twist rx = 1 mrad seen 2.5 m above the axis moves the rail -2.5 mm laterally
+    t = rigid_offset(np.array([0.0, 0.0, 2.5]))
+    motion = t @ np.array([0, 0, 0, 1e-3, 0, 0])
+    assert motion[:3] == pytest.approx([0.0, -2.5e-3, 0.0])
+
+
+def test_point_matrix_cantilever_tip_under_end_torque_and_offset():
+    fb = FrameBuilder()
+    sec = BeamSection(E=3e10, G=1.25e10, A=1.0, Iy=0.1, Iz=0.2, J=0.05, rho=2500)
+    ids = fb.add_line("deck", (0, 0, 0), (10, 0, 0), 5, sec, (0, 0, 1))
+    fb.fix(ids[0], range(6))
+    fe = fb.assemble()
+    T = 1e6
+    f = np.asarray(fe.point_matrix("deck", 10.0).T @ np.array([0, 0, 0, T, 0, 0])).ravel()
+    u = np.linalg.solve(fe.K.toarray(), f)
+    twist = T * 10 / (1.25e10 * 0.05)
+    tip = fe.point_matrix("deck", 10.0, (0, 0, 2.5)) @ u
+    assert tip[3] == pytest.approx(twist, rel=1e-12)
+    assert tip[1] == pytest.approx(-2.5 * twist, rel=1e-12)
+    # a tip force: PL^3/3EI, evaluated between nodes with the Hermite shape (exact cubic)
+    f = np.asarray(fe.point_matrix("deck", 10.0).T @ np.array([0, 0, -1e5, 0, 0, 0])).ravel()
+    u = np.linalg.solve(fe.K.toarray(), f)
+    s = 6.3
+    w_exact = -1e5 * s**2 * (3 * 10 - s) / (6 * 3e10 * 0.1)
+    assert (fe.point_matrix("deck", s) @ u)[2] == pytest.approx(w_exact, rel=1e-10)
+
+
+def test_orientation_parallel_to_axis_is_rejected():
+    with pytest.raises(ValueError, match="parallel"):
+        local_axes(np.zeros(3), np.array([0, 0, 5.0]), (0, 0, 1))
