@@ -6,7 +6,7 @@ import pytest
 from ttb_env.cli import main
 
 
-@pytest.mark.parametrize("cmd", [[], ["scenarios"], ["modes"], ["run"]])
+@pytest.mark.parametrize("cmd", [[], ["scenarios"], ["modes"], ["run"], ["contact"]])
 def test_every_command_has_help(cmd, capsys):
     with pytest.raises(SystemExit) as exc:
         main([*cmd, "--help"])
@@ -58,3 +58,11 @@ def test_run_thermal_writes_rail_profiles(tmp_path, capsys):
                  "--plot"]) == 0
     assert "sea-bridge-ship-impact" in capsys.readouterr().out
     assert (out / "rail_profiles.csv").exists() and (out / "rail_profiles.png").exists()
+
+
+def test_contact_command(tmp_path, capsys):
+    assert main(["contact", "worn", "--json", "--plot", str(tmp_path)]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert 0.13 < out["contact"]["equivalent_conicity"] < 0.17
+    assert len(out["table"]) == 21 and (tmp_path / "contact_geometry.png").exists()
+    assert main(["contact", "nonsense"]) == 2

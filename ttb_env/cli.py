@@ -110,6 +110,55 @@ def cmd_run(args) -> int:
     return 0
 
 
+def _load_profile(path: str):
+    from .contact import read_profile_csv, read_simpack_profile
+    p = Path(path)
+    if p.suffix.lower() in (".prr", ".prw"):
+        return read_simpack_profile(p)
+    return read_profile_csv(p)
+
+
+def cmd_contact(args) -> int:
+    import numpy as np
+
+    from .contact import contact_table, named_table, profile_pair
+
+    try:
+        if args.wheel or args.rail:
+            base_wheel, base_rail = profile_pair(args.profile)
+            wheel = _load_profile(args.wheel) if args.wheel else base_wheel
+            rail = _load_profile(args.rail) if args.rail else base_rail
+            table = contact_table(wheel, rail, name=f"{wheel.name}/{rail.name}")
+        else:
+            table = named_table(args.profile)
+    except ValueError as exc:
+        raise ScenarioError(str(exc)) from None
+    summary = table.summary(args.amplitude_mm * 1e-3)
+    rows = []
+    for y_mm in np.arange(-10.0, 10.01, 1.0):
+        k = int(np.argmin(np.abs(table.y - y_mm * 1e-3)))
+        rows.append({"y_mm": float(y_mm), "delta_r_mm": float(table.delta_r[k] * 1e3),
+                     "contact_angle_left_rad": float(table.delta[k, 0, 0]),
+                     "contact_angle_right_rad": float(table.delta[k, 1, 0]),
+                     "contact_y_left_mm": float(table.Yc[k, 0, 0] * 1e3),
+                     "contact_y_right_mm": float(table.Yc[k, 1, 0] * 1e3),
+                     "roll_rad": float(table.phi0[k])})
+    if args.plot:
+        from .output import plot_contact_table
+        plot_contact_table(table, Path(args.plot))
+    if args.json:
+        print(json.dumps({"contact": summary, "table": rows}, indent=2))
+    else:
+        print(f"{table.name}: r0 = {table.r0 * 1e3:.2f} mm, 2 e0 = {2 * table.e0 * 1e3:.1f} mm, "
+              f"equivalent conicity at {args.amplitude_mm:g} mm = {summary['equivalent_conicity']:.4f}, "
+              f"flange contact from |y| = {summary['flange_contact_onset_m'] * 1e3:.2f} mm")
+        print(f"{'y [mm]':>7} {'dr [mm]':>8} {'delta L':>8} {'delta R':>8} {'Y_L [mm]':>9} {'Y_R [mm]':>9}")
+        for r in rows:
+            print(f"{r['y_mm']:>7.1f} {r['delta_r_mm']:>8.3f} {r['contact_angle_left_rad']:>8.4f} "
+                  f"{r['contact_angle_right_rad']:>8.4f} {r['contact_y_left_mm']:>9.2f} {r['contact_y_right_mm']:>9.2f}")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="ttb", description="Railway bridge runability toolkit.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -130,6 +179,17 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--plot", metavar="DIR", help="write mode-shape PNGs into DIR")
     m.add_argument("--plot-n", type=int, default=6, help="how many modes to plot (default 6)")
     m.set_defaults(func=cmd_modes)
+
+    c = sub.add_parser("contact", help="contact geometry and equivalent conicity of a profile pair",
+                       description="Contact geometry of a wheel-rail profile pair (rigid, "
+                                   "2D) and its equivalent conicity (EN 15302).")
+    c.add_argument("profile", help="named pair: new, worn, mbench (the base for --wheel/--rail)")
+    c.add_argument("--wheel", metavar="FILE", help="wheel profile file (.prw or CSV)")
+    c.add_argument("--rail", metavar="FILE", help="rail profile file (.prr or CSV)")
+    c.add_argument("--amplitude-mm", type=float, default=3.0, help="conicity amplitude (mm)")
+    c.add_argument("--json", action="store_true", help="machine-readable output")
+    c.add_argument("--plot", metavar="DIR", help="write contact_geometry.png into DIR")
+    c.set_defaults(func=cmd_contact)
 
     r = sub.add_parser("run", help="run a scenario",
                        description="Run a scenario. With train.enabled=false the bridge "

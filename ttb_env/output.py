@@ -130,3 +130,28 @@ def plot_modes(fe, basis, out_dir: Path, n: int, title: str = "") -> list[Path]:
         plt.close(fig)
         paths.append(p)
     return paths
+
+
+def plot_contact_table(table, out_dir: Path) -> Path:
+    """Rolling-radius difference, contact angles and contact positions against y."""
+    plt = _plt()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    y = table.y * 1e3
+    fig, axes = plt.subplots(3, 1, figsize=(8, 8), sharex=True)
+    axes[0].plot(y, table.delta_r * 1e3)
+    axes[0].set_ylabel("r_L - r_R [mm]")
+    for side, name in ((0, "left"), (1, "right")):
+        axes[1].plot(y, table.delta[:, side, 0], label=name)
+        axes[2].plot(y, np.abs(table.Yc[:, side, 0]) * 1e3, label=name)
+    axes[1].set_ylabel("contact angle [rad]")
+    axes[2].set_ylabel("|contact Y| [mm]")
+    axes[2].set_xlabel("wheelset lateral displacement y [mm] (+ towards the left rail)")
+    axes[1].legend()
+    for ax in axes:
+        ax.grid(alpha=0.3)
+    fig.suptitle(f"{table.name}: conicity {table.conicity():.3f} at 3 mm")
+    fig.tight_layout()
+    p = out_dir / "contact_geometry.png"
+    fig.savefig(p, dpi=120)
+    plt.close(fig)
+    return p

@@ -1,0 +1,149 @@
+"""Profiles and contact geometry against the Manchester contact benchmark (CONTACT) and
+closed forms; Hertz and creep against their analytic limits."""
+import math
+
+import numpy as np
+import pytest
+
+from conftest import reference_data
+from mbench import read_ref_out
+from ttb_env.contact import (cone_wheel, contact_table, effective_modulus, fastsim, hertz,
+                             kalker_coefficients, named_table, rail_60e1, read_profile_csv,
+                             read_simpack_profile, s1002_wheel, she_saturation)
+
+
+@pytest.fixture(scope="module")
+def mbench_table():
+    return contact_table(s1002_wheel(), rail_60e1(1 / 40), y_max=0.0105, dy=5e-5)
+
+
+def _common(a, b, n=3000):
+    s = np.linspace(max(a.s[0], b.s[0]), min(a.s[-1], b.s[-1]), n)
+    return s, np.interp(s, a.s, a.value), np.interp(s, b.s, b.value)
+
+
+def test_analytic_s1002_matches_benchmark_wheel_file():
+    ref = read_simpack_profile(reference_data("mbench", "MBench_S1002_v3.prw"))
+    s, ours, theirs = _common(s1002_wheel(), ref)
+    y = (s - 0.75) * 1e3
+    tread = (y > -26) & (y < 60)
+    # tread: the same analytic curve (file points are 0.3 mm apart, linear between)
+    assert np.abs(ours - theirs)[tread].max() < 1e-6
+    # flange: steep faces, where linear interpolation between file points differs most
+    flange = (y > -62) & (y <= -26)
+    assert np.abs(ours - theirs)[flange].max() < 5e-5
+    # the flange back (y < -62 mm) is nearly vertical: a radius difference there is a
+    # tiny lateral one, and no wheel ever touches it
+    assert np.abs(ours - theirs).max() < 1e-4
+
+
+def test_bundled_60e1_matches_benchmark_rail_file():
+    ref = read_simpack_profile(reference_data("mbench", "MBench_UIC60_v3.prr"))
+    s, ours, theirs = _common(rail_60e1(1 / 40), ref)
+    head = theirs > -0.014
+    # our arcs were fitted to these points (RMS 1e-5 mm); what remains is the placement
+    # of the gauge point on the steep gauge face (a vertical 0.04 mm there is a lateral
+    # 0.02 mm) and interpolation between the file's points
+    assert np.abs(ours - theirs)[head].max() < 5e-5
+    assert np.abs(ours - theirs)[theirs > -0.005].max() < 2e-6
+
+
+def test_manchester_benchmark_contact_positions_angles_and_flange_onset(mbench_table):
+    t = mbench_table
+    for side_file, ours in (("right", 0), ("left", 1)):
+        for c in read_ref_out(reference_data("mbench", f"mbench_a22_{side_file}.ref_out")):
+            y = c["y_ws"]
+            k = int(np.argmin(np.abs(t.y - y * 1e-3)))
+            ref = max(c["patches"], key=lambda p: p["fn"])
+            ycp, dlt = abs(t.Yc[k, ours, 0]) * 1e3, t.delta[k, ours, 0]
+            if y in (0.0, 0.5) or (side_file == "right" and y == 5.0):
+                # contact jumps: at y = 0-0.5 mm S1002 on a 1:40 rail is almost conformal
+                # (two points within 0.01 mm), at 5 mm the contact jumps to the gauge
+                # corner; CONTACT's elastic, yawed solution sits between our two points
+                assert abs(ycp - abs(ref["ycp"])) < 2.6, (side_file, y)
+                continue
+            # CONTACT solves elastic contact with the benchmark's yaw (1.2 mrad per 0.5
+            # mm); the rigid 2D table neglects both: 0.35 mm and 5 % (+1 mrad) cover that
+            assert ycp == pytest.approx(abs(ref["ycp"]), abs=0.35), (side_file, y)
+            assert dlt == pytest.approx(abs(ref["delta"]), rel=0.05, abs=1e-3), (side_file, y)
+    # flange contact: CONTACT has 0.418 rad at 6.0 mm and 1.159 rad at 6.5 mm
+    onset = t.flange_contact_onset(angle=1.0) * 1e3
+    assert 6.0 < onset <= 6.5
+    # rolling-circle distance at y = 0 (the benchmark's 2 e0 = 1503.7 mm, one of the two
+    # near-contacts): within 1.5 mm
+    assert 2 * t.e0 * 1e3 == pytest.approx(1503.7, abs=3.0)
+
+
+def test_cone_rolling_radius_difference():
+    t = contact_table(cone_wheel(0.05), rail_60e1(1 / 40), y_max=0.01, dy=1e-4)
+    m = np.abs(t.y) <= 5e-3
+    slope = np.polyfit(t.y[m], t.delta_r[m], 1)[0]
+    # 2 gamma, plus the roll of the wheelset moving the contact (r phi ~ 3 % for a
+    # 0.05 cone at e0 = 0.75 m) and along the R300 crown
+    assert slope == pytest.approx(2 * 0.05, rel=0.06)
+    assert t.flange_contact_onset() > 5e-3
+
+
+def test_named_pairs_conicity():
+    new, worn = named_table("new"), named_table("worn")
+    assert new.conicity(3e-3) < 0.05
+    assert 0.13 < worn.conicity(3e-3) < 0.17   # case A: "about 0.15"
+    assert named_table("mbench").conicity(3e-3) == pytest.approx(0.18, abs=0.02)
+
+
+def test_hertz_sphere_on_plane_and_ellipse_orientation():
+    Es = effective_modulus(2.1e11, 0.28)
+    R, N = 0.05, 1e4
+    h = hertz(1 / (2 * R), 1 / (2 * R), Es)
+    a, b = h.semi_axes(N)
+    assert a == pytest.approx((3 * N * R / (4 * Es)) ** (1 / 3), rel=1e-10) and b == pytest.approx(a)
+    delta = (N / h.C_H) ** (2 / 3)
+    assert delta == pytest.approx(a**2 / R, rel=1e-10)
+    # the longer semi-axis lies along the smaller curvature: a 0.46 m wheel on a R300
+    # crown (A < B) has its long axis a in the rolling direction
+    h2 = hertz(1 / (2 * 0.46), 1 / (2 * 0.3), Es)
+    a2, b2 = h2.semi_axes(1e5)
+    assert a2 > b2
+    # classic m, n coefficients at cos(theta) = |B-A|/(A+B) = 0.5 (theta = 60 deg):
+    # m = 1.486, n = 0.717 (tabulated to 3 digits)
+    A, B = 1.0, 3.0
+    h3 = hertz(A, B, Es)
+    a3, b3 = h3.semi_axes(N)
+    k = (1 - 0.28**2) / (math.pi * 2.1e11)
+    base = (3 * math.pi * N * 2 * k / (4 * (A + B))) ** (1 / 3)
+    assert a3 / base == pytest.approx(1.486, rel=3e-3) and b3 / base == pytest.approx(0.717, rel=3e-3)
+    with pytest.raises(ValueError):
+        hertz(-1.0, 1.0, Es)
+
+
+def test_kalker_table_and_fastsim_limits():
+    assert kalker_coefficients(1.0, 0.25) == pytest.approx((4.12, 3.67, 1.47))
+    assert kalker_coefficients(2.0, 0.25) == pytest.approx((5.10, 4.90, 2.62))
+    # continuity between the table and the asymptotes at a/b = 0.1 (within 10 %)
+    inside, outside = kalker_coefficients(0.1, 0.25), kalker_coefficients(0.0999, 0.25)
+    np.testing.assert_allclose(inside, outside, rtol=0.1)
+    G, a, b, N = 8.2e10, 6e-3, 5e-3, 1e5
+    c11, c22, _ = kalker_coefficients(a / b, 0.25)
+    fx = fastsim(1e-5, 0.0, 0.0, a, b, N, 0.3, G, 0.25, n=40)[0]
+    fy = fastsim(0.0, 1e-5, 0.0, a, b, N, 0.3, G, 0.25, n=40)[1]
+    # small creep: FASTSIM reproduces linear theory (second-order convergence in n)
+    assert fx == pytest.approx(-G * a * b * c11 * 1e-5, rel=5e-4)
+    assert fy == pytest.approx(-G * a * b * c22 * 1e-5, rel=5e-4)
+    # full slip: mu N
+    assert abs(fastsim(0.01, 0.0, 0.0, a, b, N, 0.3, G, 0.25)[0]) == pytest.approx(0.3 * N, rel=3e-3)
+    # SHE: linear for small forces, mu N at and beyond beta = 3
+    assert she_saturation(1.0, 0.0, 1e6) == pytest.approx(1.0, rel=1e-5)
+    assert she_saturation(3e4, 4e4, 1e4) * 5e4 == pytest.approx(1e4)
+
+
+def test_user_profile_file(tmp_path):
+    p = tmp_path / "w.csv"
+    s = np.linspace(680, 810, 200)
+    rows = "\n".join(f"{a},{460 - 0.05 * (a - 750)}" for a in s)
+    p.write_text(f"# kind = wheel\ns_mm,value_mm\n{rows}\n")
+    prof = read_profile_csv(p)
+    assert prof.kind == "wheel" and prof.value[0] == pytest.approx(0.46 + 0.05 * 0.07)
+    bad = tmp_path / "bad.csv"
+    bad.write_text("s_mm,value_mm\n1,2\n")
+    with pytest.raises(ValueError, match="kind"):
+        read_profile_csv(bad)
