@@ -77,6 +77,11 @@ class ReducedStructure:
         modal = self._phi @ ((self._phi.T @ P) / self.basis.omega[:, None] ** 2)
         return exact - modal
 
+    def point_operator(self, coef: np.ndarray, idx: np.ndarray) -> np.ndarray:
+        """(k*c, n_modes) mode shapes at the points (``coef @ Phi[idx]``)."""
+        k, c, _ = coef.shape
+        return np.einsum("kcj,kjm->kcm", coef, self._phi[idx]).reshape(k * c, self.n)
+
     def describe(self) -> dict:
         return {"solver": self.kind, "n_dof": self.fe.n_dof, "n_modes": self.n,
                 "cutoff_hz": self.basis.cutoff_hz, "static_correction": self.static_correction}

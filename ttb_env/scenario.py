@@ -136,6 +136,11 @@ class BridgeSpec:
 
 
 # ---------------------------------------------------------------------- track/train
+_SPECTRA = ("none", "fra1", "fra2", "fra3", "fra4", "fra5", "fra6", "german_low", "german_high",
+            "chinese_ballastless")
+_TRAINS = ("case-a-double-deck", "manchester-benchmark", "metro-b-case-d", "high-speed-mpe2019")
+
+
 @dataclass(frozen=True)
 class TrackSpec:
     rail_height_m: float = spec(0.0, lo=0.0, hi=20.0, unit="m",
@@ -143,12 +148,31 @@ class TrackSpec:
     gauge_m: float = spec(1.435, lo=0.5, hi=2.0, unit="m", doc="track gauge")
     lateral_offset_m: float = spec(0.0, lo=-30.0, hi=30.0, unit="m",
                                    doc="track centre line offset from the deck axis")
+    irregularity: str = spec("none", choices=_SPECTRA, doc="random irregularity spectrum")
+    vertical_std_mm: float = spec(0.0, lo=0.0, hi=100.0, unit="mm",
+                                  doc="scale the vertical profile to this std (0 = as drawn)")
+    alignment_std_mm: float = spec(0.0, lo=0.0, hi=100.0, unit="mm",
+                                   doc="scale the alignment to this std (0 = as drawn)")
+    cross_level_std_mrad: float = spec(0.0, lo=0.0, hi=100.0, unit="mrad",
+                                       doc="scale the cross-level to this std (0 = as drawn)")
+    gauge_std_mm: float = spec(0.0, lo=0.0, hi=100.0, unit="mm",
+                               doc="scale the gauge irregularity to this std (0 = as drawn)")
+    wavelength_min_m: float = spec(0.0, lo=0.0, unit="m", doc="shortest wavelength (0 = spectrum band)")
+    wavelength_max_m: float = spec(0.0, lo=0.0, unit="m", doc="longest wavelength (0 = spectrum band)")
+    taper_m: float = spec(20.0, lo=0.0, hi=1000.0, unit="m",
+                          doc="irregularity fades in over this length ahead of the train")
 
 
 @dataclass(frozen=True)
 class TrainSpec:
     enabled: bool = spec(False, doc="run a train over the bridge (coupled solver)")
     speed_kmh: float = spec(150.0, lo=0, lo_open=True, hi=600.0, unit="km/h", doc="train speed")
+    consist: str = spec("case-a-double-deck", choices=_TRAINS, doc="bundled train")
+    n_coaches: int = spec(0, lo=0, hi=50, doc="use the first n coaches (0 = all)")
+    start_x_m: float = spec(-10.0, hi=0.0, unit="m",
+                            doc="position of the train head at t = 0 (before the bridge)")
+    until: str = spec("passed", choices=("passed", "duration"),
+                      doc="run until the train has left the bridge, or for solver.duration_s")
 
     @property
     def speed_m_s(self) -> float:
@@ -157,12 +181,35 @@ class TrainSpec:
 
 @dataclass(frozen=True)
 class ContactSpec:
-    profile: str = spec("new", choices=("new", "worn"), doc="wheel-rail profile pair")
+    profile: str = spec("new", choices=("new", "worn", "mbench"), doc="wheel-rail profile pair")
+    friction: float = spec(0.3, lo=0, lo_open=True, hi=1.0, unit="-", doc="friction coefficient")
+    creep: str = spec("she", choices=("she", "fastsim"),
+                      doc="tangential law: Kalker linear + Shen-Hedrick-Elkins, or FASTSIM")
+
+
+@dataclass(frozen=True)
+class SafetySpec:
+    derailment_limit: float = spec(1.2, lo=0, lo_open=True, unit="-",
+                                   doc="Y/Q limit (EN 14363 straight track, as in case A; 0.8 in curves)")
+    unloading_limit: float = spec(0.9, lo=0, lo_open=True, unit="-",
+                                  doc="dQ/Q0 limit (EN 14067-6, as in case A; 0.6 Chinese codes)")
+    axle_force_alpha: float = spec(1.0, lo=0, lo_open=True, unit="-",
+                                   doc="Prud'homme factor: H_lim = alpha (10 + P0/3) kN")
+    carbody_vertical_limit_m_s2: float = spec(1.3, lo=0, lo_open=True, unit="m/s2",
+                                              doc="car body vertical acceleration (TB 10621)")
+    carbody_lateral_limit_m_s2: float = spec(1.0, lo=0, lo_open=True, unit="m/s2",
+                                             doc="car body lateral acceleration (TB 10621)")
+    sperling_limit: float = spec(2.75, lo=0, lo_open=True, unit="-", doc="Sperling index ('good', GB 5599)")
+    filter: str = spec("none", choices=("none", "en14363"),
+                       doc="processing of Y/Q and H: raw, or 20 Hz low-pass + 2 m sliding mean")
 
 
 # ---------------------------------------------------------------------- events
 @dataclass(frozen=True)
 class EventSpec:
+    trigger: str = spec("time", choices=("time", "train_over_pier"),
+                        doc="impact starts at start_time_s, or when the first coach's centre "
+                            "of mass is above the impacted pier")
     type: str = spec("none", choices=("none", "barge", "bulb", "csv", "thermal", "moving_force"),
                      doc="load event on the bridge")
     peak_force_MN: float = spec(40.0, lo=0, lo_open=True, unit="MN",
@@ -226,6 +273,7 @@ class Scenario:
     track: TrackSpec = spec(factory=TrackSpec)
     train: TrainSpec = spec(factory=TrainSpec)
     contact: ContactSpec = spec(factory=ContactSpec)
+    safety: SafetySpec = spec(factory=SafetySpec)
     event: EventSpec = spec(factory=EventSpec)
     solver: SolverSpec = spec(factory=SolverSpec)
     sensors: list[SensorSpec] = spec(factory=list, doc="array of tables [[sensors]]")
@@ -344,9 +392,15 @@ def _check_consistency(s: Scenario) -> None:
                                 f"0 to {pier_h:g} m above its base")
         if e.type == "csv" and not e.csv:
             raise ScenarioError("event.csv = '': type 'csv' needs the path of a (t, force) file")
-        if e.start_time_s >= s.solver.duration_s:
+        bounded = not s.train.enabled or s.train.until == "duration"
+        if e.trigger == "time" and bounded and e.start_time_s >= s.solver.duration_s:
             raise ScenarioError(f"event.start_time_s = {e.start_time_s}: must be before the end of "
                                 f"the run, solver.duration_s = {s.solver.duration_s}")
+    if s.train.enabled and s.solver.dt_s > 0.002:
+        raise ScenarioError(f"solver.dt_s = {s.solver.dt_s}: coupled train runs need <= 0.002 s "
+                            "(the wheel-rail contact is stiff)")
+    if s.event.trigger == "train_over_pier" and not s.train.enabled:
+        raise ScenarioError("event.trigger = 'train_over_pier': needs train.enabled = true")
     if s.solver.dt_s > s.solver.duration_s:
         raise ScenarioError(f"solver.dt_s = {s.solver.dt_s}: must not exceed solver.duration_s "
                             f"= {s.solver.duration_s}")

@@ -3,6 +3,7 @@ bridge-only run. A run is a pure function of the scenario (overrides and seed in
 """
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
@@ -114,9 +115,7 @@ class BridgeRun:
 def run_bridge(s: Scenario, solver: str | None = None, progress: bool = False) -> BridgeRun:
     """Run the bridge under the scenario's event with ``train.enabled = false``."""
     if s.train.enabled:
-        raise ScenarioError("train.enabled = true: the coupled train-bridge solver is not "
-                            "available in this version; set train.enabled=false to run the "
-                            "bridge under the event alone")
+        raise ScenarioError("train.enabled = true: use run_train (or 'ttb run') for a train run")
     t0 = time.perf_counter()
     cb = compile_bridge(s, solver)
     summary = {"scenario": s.name, "solver": cb.structure.kind,
@@ -164,3 +163,115 @@ def _event_info(s: Scenario, impact: ImpactForce | None) -> dict:
     elif e.type == "moving_force":
         info.update(force_kN=e.force_kN, speed_kmh=e.speed_kmh)
     return info
+
+
+# ---------------------------------------------------------------------- trains
+def irregularity_for(s: Scenario, x_start: float, length: float):
+    """The scenario's random irregularity (seeded by ``s.seed``), scaled to the target
+    standard deviations, faded in over ``track.taper_m`` from ``x_start``, or None."""
+    from .track import by_name, generate
+
+    tr = s.track
+    if tr.irregularity == "none":
+        return None
+    spec = by_name(tr.irregularity)
+    band = spec.wavelength_range_m
+    lam = (tr.wavelength_min_m or band[0], tr.wavelength_max_m or band[1])
+    target = {k: v for k, v in (("vertical", tr.vertical_std_mm * 1e-3),
+                                ("alignment", tr.alignment_std_mm * 1e-3),
+                                ("cross_level", tr.cross_level_std_mrad * 1e-3 * 2 * 0.75),
+                                ("gauge", tr.gauge_std_mm * 1e-3)) if v > 0}
+    try:
+        irr = generate(spec, x_start, length, seed=s.seed, wavelength_range_m=lam,
+                       dx_m=min(0.05, lam[0] / 4), target_std=target or None)
+    except ValueError as exc:
+        raise ScenarioError(f"track: {exc}") from None
+    if tr.taper_m > 0:
+        xi = irr.x_m - x_start
+        w = np.where(xi < tr.taper_m, 0.5 * (1 - np.cos(np.pi * np.clip(xi, 0, None) / tr.taper_m)), 1.0)
+        dw = np.where(xi < tr.taper_m, 0.5 * np.pi / tr.taper_m * np.sin(np.pi * np.clip(xi, 0, None)
+                                                                            / tr.taper_m), 0.0)
+        vals = {c: v * w for c, v in irr.values.items()}
+        slopes = {c: irr.slopes[c] * w + irr.values[c] * dw for c in irr.values}
+        irr = type(irr)(irr.x_m, vals, slopes)
+    return irr
+
+
+def compile_train(s: Scenario, solver: str | None = None):
+    """Coupled model, initial state and run length (steps) of a train scenario."""
+    from .contact import named_table
+    from .solver.coupled import ImpactSetup, compile_model, initial_state
+    from .vehicle import build_train
+
+    cb = compile_bridge(s, solver)
+    train = build_train(s.train.consist, s.train.n_coaches or None)
+    radii = {c.params.wheel_radius for c in train.coaches}
+    if len(radii) != 1:
+        raise ScenarioError(f"train.consist = {s.train.consist!r}: coaches with different wheel "
+                            "radii need one contact table each (not supported)")
+    table = named_table(s.contact.profile, r0=radii.pop())
+    L = s.bridge.length_m
+    x0 = s.train.start_x_m
+    # the sample starts at the head's start position (so every wheel starts on level
+    # track, in static equilibrium) and runs past the bridge end
+    irr = irregularity_for(s, x0, L + 20.0 - x0)
+    impact = None
+    if cb.impact is not None:
+        P = cb.loads.patterns
+        impact = ImpactSetup(
+            force=cb.impact, pattern_gen=cb.structure.to_generalized(P),
+            residual=cb.structure.static_residual(P), trigger=s.event.trigger,
+            pier_x=s.bridge.pier_x_m[s.event.pier - 1], start_time_s=s.event.start_time_s)
+    tr = s.track
+    offs = np.array([[0.0, tr.lateral_offset_m + tr.gauge_m / 2, tr.rail_height_m],
+                     [0.0, tr.lateral_offset_m - tr.gauge_m / 2, tr.rail_height_m]])
+    model = compile_model(train, table, cb.structure, cb.sensors, s.solver.dt_s,
+                          rail_offsets=offs, irregularity=irr, impact=impact,
+                          mu=s.contact.friction, fastsim=s.contact.creep == "fastsim")
+    V = s.train.speed_m_s
+    if s.train.until == "passed":
+        distance = (L + 10.0) - (x0 - train.length)
+        n_steps = int(math.ceil(distance / V / s.solver.dt_s))
+    else:
+        n_steps = int(round(s.solver.duration_s / s.solver.dt_s))
+    return cb, model, initial_state(model, V, x0), n_steps
+
+
+@dataclass
+class TrainRun:
+    result: object
+    summary: dict
+
+
+def run_train(s: Scenario, solver: str | None = None, progress: bool = False) -> TrainRun:
+    """Run a train over the bridge (``train.enabled = true``)."""
+    from .safety import Limits, train_summary
+    from .solver.coupled import simulate
+
+    if not s.train.enabled:
+        raise ScenarioError("train.enabled = false: use run_bridge for a bridge-only run")
+    t0 = time.perf_counter()
+    cb, model, state, n_steps = compile_train(s, solver)
+    t_build = time.perf_counter() - t0
+    res = simulate(model, state, n_steps, progress=progress, solver=cb.structure.kind,
+                   bridge_length=s.bridge.length_m)
+    sf = s.safety
+    limits = Limits(sf.derailment_limit, sf.unloading_limit, sf.axle_force_alpha,
+                    sf.carbody_vertical_limit_m_s2, sf.carbody_lateral_limit_m_s2, sf.sperling_limit)
+    bridge_peaks = {}
+    for i, name in enumerate(res.sensor_names):
+        bridge_peaks[name] = {"peak_disp_m": dict(zip("xyz", map(float, np.abs(res.sensor_disp[:, i]).max(0)))),
+                              "peak_acc_m_s2": dict(zip("xyz", map(float, np.abs(res.sensor_acc[:, i]).max(0))))}
+    summary = {"scenario": s.name, "solver": cb.structure.kind, "structure": cb.structure.describe(),
+               "event": _event_info(s, cb.impact), "build_time_s": t_build,
+               "simulated_time_s": float(res.time_s[-1]), "wall_time_s": time.perf_counter() - t0,
+               "bridge": {"sensors": bridge_peaks},
+               "train": {"consist": s.train.consist, "n_coaches": model.n_coaches,
+                         "speed_kmh": s.train.speed_kmh, "contact_profile": s.contact.profile,
+                         "coupling": {"max_iterations": res.max_iterations,
+                                      "max_force_residual_N": res.max_force_residual_N,
+                                      "tolerance_N": model.tol * float(model.Q0.max())},
+                         **train_summary(res, limits, sf.filter)}}
+    if state.t_impact is not None:
+        summary["event"]["impact_time_s"] = float(state.t_impact)
+    return TrainRun(res, summary)

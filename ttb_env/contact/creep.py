@@ -11,6 +11,7 @@ from __future__ import annotations
 import math
 
 import numpy as np
+from numba import njit
 
 _AB = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7, 0.8, 0.9, 1.0])
 _BA = np.array([0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1])
@@ -89,6 +90,41 @@ def she_saturation(Fx: float, Fy: float, mu_N: float) -> float:
     return fs / f
 
 
+@njit(cache=True)
+def fastsim_core(xi_x, xi_y, phi, a, b, N, mu, G, c11, c22, c23, n):
+    """FASTSIM on an ``n x n`` grid with given Kalker coefficients (see :func:`fastsim`)."""
+    L1 = 8.0 * a / (3.0 * c11 * G)
+    L2 = 8.0 * a / (3.0 * c22 * G)
+    L3 = math.pi * a * a / (4.0 * math.sqrt(a * b) * c23 * G)
+    p0 = mu * 2.0 * N / (math.pi * a * b)
+    Fx = 0.0
+    Fy = 0.0
+    Mz = 0.0
+    dy = 2.0 * b / n
+    for j in range(n):
+        y = -b + (j + 0.5) * dy
+        ax = a * math.sqrt(max(0.0, 1.0 - (y / b) ** 2))
+        if ax == 0.0:
+            continue
+        dx = 2.0 * ax / n
+        px = 0.0
+        py = 0.0
+        for i in range(n):
+            x = ax - (i + 0.5) * dx
+            step = 0.5 * dx if i == 0 else dx      # tractions at cell centres
+            px -= step * (xi_x / L1 - phi * y / L3)
+            py -= step * (xi_y / L2 + phi * (x + 0.5 * step) / L3)
+            pmax = p0 * max(0.0, 1.0 - (x / a) ** 2 - (y / b) ** 2)
+            pt = math.sqrt(px * px + py * py)
+            if pt > pmax:
+                px *= pmax / pt
+                py *= pmax / pt
+            Fx += px * dx * dy
+            Fy += py * dx * dy
+            Mz += (x * py - y * px) * dx * dy
+    return Fx, Fy, Mz
+
+
 def fastsim(xi_x: float, xi_y: float, phi: float, a: float, b: float, N: float, mu: float,
             G: float, nu: float = 0.28, n: int = 20) -> tuple[float, float, float]:
     """Kalker's FASTSIM: tangential forces ``(Fx, Fy)`` (N) and spin moment ``Mz`` (N m)
@@ -96,31 +132,8 @@ def fastsim(xi_x: float, xi_y: float, phi: float, a: float, b: float, N: float, 
     ``a x b`` ellipse (m) under normal force ``N``, friction ``mu``, shear modulus ``G``.
 
     Parabolic traction bound, flexibilities ``L1 = 8a/(3 C11 G)``, ``L2 = 8a/(3 C22 G)``,
-    ``L3 = pi a^2/(4 sqrt(ab) C23 G)``; ``n x n`` grid over the ellipse.
+    ``L3 = pi a^2/(4 sqrt(ab) C23 G)``; ``n x n`` grid over the ellipse, tractions at the
+    cell centres (second-order convergence to linear theory at small creep).
     """
     c11, c22, c23 = kalker_coefficients(a / b, nu)
-    L1 = 8 * a / (3 * c11 * G)
-    L2 = 8 * a / (3 * c22 * G)
-    L3 = math.pi * a**2 / (4 * math.sqrt(a * b) * c23 * G)
-    Fx = Fy = Mz = 0.0
-    dy = 2 * b / n
-    for j in range(n):
-        y = -b + (j + 0.5) * dy
-        ax = a * math.sqrt(max(0.0, 1 - (y / b) ** 2))
-        if ax == 0.0:
-            continue
-        dx = 2 * ax / n
-        px = py = 0.0
-        for i in range(n):
-            x = ax - (i + 0.5) * dx
-            step = 0.5 * dx if i == 0 else dx      # tractions at cell centres
-            px -= step * (xi_x / L1 - phi * y / L3)
-            py -= step * (xi_y / L2 + phi * (x + 0.5 * step) / L3)
-            pmax = mu * 2 * N / (math.pi * a * b) * max(0.0, 1 - (x / a) ** 2 - (y / b) ** 2)
-            pt = math.hypot(px, py)
-            if pt > pmax:
-                px, py = px * pmax / pt, py * pmax / pt
-            Fx += px * dx * dy
-            Fy += py * dx * dy
-            Mz += (x * py - y * px) * dx * dy
-    return Fx, Fy, Mz
+    return fastsim_core(xi_x, xi_y, phi, a, b, N, mu, G, c11, c22, c23, n)

@@ -66,8 +66,9 @@ class Newmark:
             state.a = (sla.spsolve(sp.csc_matrix(self.M), r) if self.sparse
                        else np.linalg.solve(self.M, r))
 
-    def step(self, state: NewmarkState, f_next: np.ndarray) -> None:
-        """Advance ``state`` by one step in place, with load ``f_next`` at ``t + dt``."""
+    def trial(self, state: NewmarkState, f_next: np.ndarray):
+        """``(u, v, a)`` at ``t + dt`` under load ``f_next``, leaving ``state`` as it is
+        (coupled solvers iterate on the load before committing)."""
         dt, g, b = self.dt, self.gamma, self.beta
         u, v, a = state.u, state.v, state.a
         rhs = (f_next + self.M @ (self._c0 * u + v / (b * dt) + (0.5 / b - 1.0) * a)
@@ -75,9 +76,13 @@ class Newmark:
         u1 = self._solve(rhs)
         a1 = self._c0 * (u1 - u) - v / (b * dt) - (0.5 / b - 1.0) * a
         v1 = v + dt * ((1.0 - g) * a + g * a1)
-        state.t += dt
         if not (np.isfinite(u1).all() and np.isfinite(v1).all()):
             raise DivergenceError(
-                f"integration diverged at t = {state.t:.6g} s (non-finite response); "
+                f"integration diverged at t = {state.t + dt:.6g} s (non-finite response); "
                 f"reduce solver.dt_s (now {dt:g} s) or check the model for mechanisms")
-        state.u, state.v, state.a = u1, v1, a1
+        return u1, v1, a1
+
+    def step(self, state: NewmarkState, f_next: np.ndarray) -> None:
+        """Advance ``state`` by one step in place, with load ``f_next`` at ``t + dt``."""
+        state.u, state.v, state.a = self.trial(state, f_next)
+        state.t += self.dt

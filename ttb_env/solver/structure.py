@@ -39,6 +39,7 @@ class StructureOperator(Protocol):
     def to_generalized(self, f: np.ndarray) -> np.ndarray: ...
     def observation(self, S: sp.spmatrix) -> sp.spmatrix | np.ndarray: ...
     def static_residual(self, P: np.ndarray) -> np.ndarray | None: ...
+    def point_operator(self, coef: np.ndarray, idx: np.ndarray): ...
 
 
 class FullOrderStructure:
@@ -73,6 +74,15 @@ class FullOrderStructure:
 
     def static_residual(self, P: np.ndarray) -> None:
         return None
+
+    def point_operator(self, coef: np.ndarray, idx: np.ndarray) -> sp.csr_matrix:
+        """(k*c, n) operator of point motions ``coef @ u[idx]`` (see
+        :class:`~ttb_env.bridge.sampler.DeckSampler`); its transpose distributes point
+        forces."""
+        k, c, m = coef.shape
+        cols = np.repeat(idx[:, None, :], c, axis=1).ravel()
+        indptr = np.arange(0, k * c * m + 1, m)
+        return sp.csr_matrix((coef.ravel(), cols, indptr), shape=(k * c, self.n))
 
     def describe(self) -> dict:
         return {"solver": self.kind, "n_dof": self.n}

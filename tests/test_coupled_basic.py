@@ -1,0 +1,110 @@
+"""Coupled solver: equilibrium, the moving sprung mass (Yang & Yau 1997) against a modal
+series written here, and Klingel's kinematic wavelength."""
+import math
+
+import numpy as np
+import pytest
+from scipy.integrate import solve_ivp
+
+from ttb_env.contact import cone_wheel, contact_table, named_table, rail_60e1
+from ttb_env.scenario import load
+from ttb_env.simulation import compile_bridge
+from ttb_env.solver.coupled import compile_model, initial_state, simulate, step
+from ttb_env.vehicle import build_train, free_wheelset, sprung_mass_vehicle, train_of
+
+RAILS = np.array([[0.0, 0.7175, 0.0], [0.0, -0.7175, 0.0]])
+
+
+def _model(vehicles_or_train, table, kind="full", dt=1e-3, extra=()):
+    s = load("simply-supported-beam", ["event.type='none'", f"solver.kind='{kind}'",
+                                       "solver.cutoff_hz=150", *extra])
+    cb = compile_bridge(s)
+    train = vehicles_or_train if hasattr(vehicles_or_train, "coaches") else train_of(vehicles_or_train)
+    return s, cb, compile_model(train, table, cb.structure, cb.sensors, dt, rail_offsets=RAILS)
+
+
+def test_standing_train_keeps_static_wheel_loads():
+    _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"))
+    st = initial_state(m, 0.0, -200.0)           # on rigid approach track
+    for _ in range(50):
+        out = step(m, st)
+    Q = out["wheel"][:, :, 0]
+    np.testing.assert_allclose(Q, np.broadcast_to(m.Q0[:, None], Q.shape), rtol=1e-6)
+    assert np.abs(st.q).max() < 1e-9
+
+
+def test_running_on_rigid_straight_track_keeps_every_index_constant():
+    _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"))
+    st = initial_state(m, 150 / 3.6, -800.0)     # stays off the bridge for the whole run
+    res = simulate(m, st, 400)
+    for arr in (res.Q, res.Y):
+        assert np.ptp(arr, axis=0).max() < 1e-6 * m.Q0.max()
+    assert np.abs(res.Q / m.Q0[None, :, None] - 1).max() < 1e-3   # spin creep, no load transfer
+    assert np.abs(res.carbody_acc).max() < 1e-9
+
+
+def yang_yau_series(L, EI, m, ms, ks, v, n_modes=10, g=9.81):
+    """Mid-span deflection and sprung-mass acceleration of a sprung mass crossing a simply
+    supported beam (modal series, the vehicle in static equilibrium at entry)."""
+    w = np.array([(j * math.pi / L) ** 2 * math.sqrt(EI / m) for j in range(1, n_modes + 1)])
+    jj = np.arange(1, n_modes + 1)
+
+    def rhs(t, y):
+        q, qd, z, zd = y[:n_modes], y[n_modes:2 * n_modes], y[-2], y[-1]
+        phi = np.sin(jj * math.pi * v * t / L)
+        wc = phi @ q
+        P = -ms * g + ks * (z - wc)           # force on the beam, up positive
+        return np.r_[qd, -w**2 * q + 2 / (m * L) * phi * P, zd, -ks / ms * (z - wc)]
+
+    T = L / v
+    t = np.linspace(0, T, 4001)
+    sol = solve_ivp(rhs, (0, T), np.zeros(2 * n_modes + 2), t_eval=t, rtol=1e-10, atol=1e-13,
+                    method="DOP853")
+    q = sol.y[:n_modes]
+    mid = np.sin(jj * math.pi / 2) @ q
+    acc = np.array([rhs(ti, yi)[-1] for ti, yi in zip(sol.t, sol.y.T)])
+    return t, mid, acc
+
+
+@pytest.mark.parametrize("kind", ["full", "reduced"])
+def test_moving_sprung_mass_matches_modal_series(kind):
+    L, E, I, m = 25.0, 2.87e9, 2.90, 2303.0
+    ms, ks, v = 5750.0, 1595e3, 100 / 3.6
+    _, mid, acc = yang_yau_series(L, E * I, m, ms, ks, v)
+    # the series against the independent values quoted with the benchmark
+    assert np.abs(mid).max() == pytest.approx(2.407e-3, rel=5e-3)
+    assert np.abs(acc).max() == pytest.approx(0.148, rel=1e-2)
+    veh = sprung_mass_vehicle(ms, ks)
+    s, cb, model = _model([veh], named_table("new"), kind, dt=5e-4)
+    st = initial_state(model, v, 0.5)               # its wheel starts over the support
+    res = simulate(model, st, int(round(L / v / model.dt)))
+    sim_mid = np.abs(res.sensor_disp[:, 0, 2]).max()
+    sim_acc = np.abs(res.carbody_acc[:, 0, 0, 1]).max()
+    # 1 %: the Hertz contact in series with the suspension (0.1 % on the vehicle
+    # frequency), the 1 kg wheelset and the time step are far below it
+    assert sim_mid == pytest.approx(np.abs(mid).max(), rel=1e-2)
+    assert sim_acc == pytest.approx(np.abs(acc).max(), rel=1e-2)
+
+
+def test_free_conical_wheelset_follows_klingel():
+    table = contact_table(cone_wheel(0.02), rail_60e1(1 / 40), y_max=0.008, dy=2e-5)
+    m_ = np.abs(table.y) <= 4e-3
+    gamma = np.polyfit(table.y[m_], table.delta_r[m_], 1)[0] / 2   # the table's own cone
+    roll = np.polyfit(table.y[m_], table.phi0[m_], 1)[0]           # d(phi0)/dy
+    lam = 2 * math.pi * math.sqrt(table.r0 * table.e0 / gamma)
+    _, _, model = _model([free_wheelset()], table, dt=2e-3)
+    V = 3.0
+    st = initial_state(model, V, -400.0)
+    st.q[0, 0] = 2e-3                              # lateral offset, then let it run
+    res = simulate(model, st, int(3.2 * lam / V / model.dt))
+    y = res.wheelset_lateral[:, 0]
+    x = res.head_x_m
+    up = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    xc = x[up] - y[up] * (x[up + 1] - x[up]) / (y[up + 1] - y[up])
+    measured = np.diff(xc).mean()
+    # 2 % (issue). Klingel neglects the roll of the wheelset: the contact point, r0 below
+    # the axle, moves by r0 dphi/dt, which lengthens the kinematic wave by
+    # sqrt(1 + r0 dphi0/dy) (0.6 % here, 1.6 % for a 0.05 cone); with that term the
+    # solver reproduces the kinematic wavelength to 0.2 %
+    assert measured == pytest.approx(lam, rel=0.02)
+    assert measured == pytest.approx(lam * math.sqrt(1 + table.r0 * roll), rel=2e-3)

@@ -1,0 +1,435 @@
+"""Coupled train-track-bridge integration: one vehicle-contact kernel, any structure
+operator (full FE or modal ROM).
+
+Model/State/step in the MuJoCo style: :class:`TrainBridgeModel` is compiled once from a
+scenario and never changes; :class:`TrainBridgeState` holds everything that evolves;
+:func:`step` advances the state by one time step (optionally with a traction/braking
+acceleration, for the Gymnasium environment); :func:`simulate` records a run.
+
+Per step (t -> t + dt), average-acceleration Newmark on both subsystems:
+
+1. the train advances (speed constant over the step); wheel positions, irregularity
+   and the deck points under the wheels (Hermite shape functions, rail offsets) are
+   evaluated once;
+2. fixed-point iteration: the bridge takes a trial step under the current wheel-rail
+   forces (plus the vessel impact); the rail motion under each wheel follows
+   (displacement, and velocity including the convective ``V du/dx`` term); the vehicles
+   take one modified-Newton Newmark update with a constant tangent (suspension plus the
+   contact linearised at the current speed); the kernel gives new wheel-rail forces;
+3. the iteration stops when the change of the wheel-rail forces falls below
+   ``tol * Q0`` (reported as ``max_iterations`` and ``max_force_residual_N``), and the
+   step is committed.
+
+Vehicle coordinates are deviations from equilibrium on rigid level track, and the
+wheel-rail forces enter as their deviation from the equilibrium ones (standing, or
+rolling, which adds the speed-independent spin-creep forces), so a train on rigid
+track stays exactly in equilibrium: at rest with ``Q = Q0``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from tqdm.auto import tqdm
+
+from ..bridge.sampler import DeckSampler
+from ..contact.geometry import ContactTable
+from ..contact.kernel import pack_table, static_approach, wheel_rail_forces
+from ..events.impact import ImpactForce
+from ..track.irregularity import TrackIrregularity
+from ..vehicle.model import Train, bumpstop_force
+from .bridge_only import SensorSet
+from .newmark import DivergenceError, Newmark, NewmarkState
+from .structure import StructureOperator
+
+GAMMA, BETA = 0.5, 0.25
+
+
+@dataclass(frozen=True)
+class ImpactSetup:
+    force: ImpactForce            # its start_time_s is ignored when triggered by the train
+    pattern_gen: np.ndarray       # (n, 1) generalised load of the unit pattern
+    residual: np.ndarray | None   # (n_dof, 1) static residual (reduced order) or None
+    trigger: str                  # "time" | "train_over_pier"
+    pier_x: float
+    start_time_s: float
+
+
+@dataclass(frozen=True)
+class TrainBridgeModel:
+    """Compiled, read-only coupled model (see :func:`compile_model`)."""
+
+    train: Train
+    M: np.ndarray                 # (n_c, nd, nd), every vehicle of the same size nd
+    K: np.ndarray
+    C: np.ndarray
+    bump_rows: np.ndarray         # (n_c, n_bump, nd)
+    bump_par: np.ndarray          # (n_c, 3): gap, travel, k
+    table: ContactTable
+    tab: np.ndarray
+    Q0: np.ndarray                # (n_ws,)
+    a0: np.ndarray                # (n_ws,)
+    gen0: np.ndarray              # (2, n_ws, 5) reference wheel-rail forces: standing, rolling
+    ws_offsets: np.ndarray        # (n_ws,)
+    ws_coach: np.ndarray          # (n_ws,)
+    ws_dofs: np.ndarray           # (n_ws, 5) dof indices inside its vehicle
+    carbody_x: np.ndarray         # (n_c, 2) acceleration points above the bogie centres
+    rails: dict | None            # irregularity arrays on a grid (x, z_left, ... and slopes)
+    structure: StructureOperator
+    bridge_integrator: Newmark
+    sampler: DeckSampler
+    rail_offsets: np.ndarray      # (2, 3) left, right rail relative to the deck axis
+    sensors: SensorSet
+    sensor_obs: object
+    impact: ImpactSetup | None
+    dt: float
+    tol: float = 1e-6
+    max_iter: int = 30
+    mu: float = 0.3
+    v_min: float = 0.1
+    fastsim: bool = False
+    e0: float = 0.75
+
+    @property
+    def n_ws(self) -> int:
+        return self.ws_offsets.size
+
+    @property
+    def n_coaches(self) -> int:
+        return self.M.shape[0]
+
+
+@dataclass
+class TrainBridgeState:
+    t: float
+    s: float                      # position of the train head (m)
+    V: float                      # speed (m/s)
+    q: np.ndarray                 # (n_c, nd)
+    v: np.ndarray
+    a: np.ndarray
+    bridge: NewmarkState
+    rail_force: np.ndarray        # (n_ws, 2, 2) last wheel-rail forces on the rails
+    t_impact: float | None = None
+    _tangent: dict = field(default_factory=dict)
+    max_iterations: int = 0
+    max_force_residual_N: float = 0.0
+
+
+def _ws_kinematics(model: TrainBridgeModel, q, v):
+    """Wheelset dofs (n_ws, 5) and rates from the vehicle vectors."""
+    c = model.ws_coach[:, None]
+    return q[c, model.ws_dofs], v[c, model.ws_dofs]
+
+
+def _kernel(model: TrainBridgeModel, qw, vw, rail, V):
+    """Call the numba kernel. ``rail``: dict of per-wheelset yL, yR, zt, phit, ydt, zdt,
+    phidt, psit (track lateral/vertical/roll and rates, track yaw)."""
+    n = model.n_ws
+    gen = np.zeros((n, 5))
+    wheel = np.zeros((n, 2, 4))
+    rl = np.zeros((n, 2, 2))
+    status = np.zeros(n, np.int64)
+    y_side = np.column_stack([qw[:, 0] - rail["yL"], qw[:, 0] - rail["yR"]])
+    yt = 0.5 * (rail["yL"] + rail["yR"])
+    t = model.table
+    wheel_rail_forces(model.tab, t.z0, t.phi0, float(t.y[0]), float(t.y[1] - t.y[0]), t.r0,
+                      model.a0, y_side, qw[:, 0] - yt, qw[:, 1] - rail["zt"],
+                      qw[:, 2] - rail["phit"], vw[:, 0] - rail["ydt"], vw[:, 1] - rail["zdt"],
+                      vw[:, 2] - rail["phidt"], qw[:, 4] - rail["psit"], vw[:, 4].copy(),
+                      vw[:, 3].copy(), float(V), t.materials.G, model.mu, model.v_min,
+                      model.fastsim, 20, gen, wheel, rl, status)
+    return gen, wheel, rl, status
+
+
+def _zero_rail(n):
+    z = np.zeros(n)
+    return dict(yL=z, yR=z, zt=z, phit=z, ydt=z, zdt=z, phidt=z, psit=z)
+
+
+def _tangent(model: TrainBridgeModel, V: float) -> np.ndarray:
+    """Inverse effective matrices (n_c, 35, 35) with the contact linearised at speed V."""
+    n = model.n_ws
+    z = np.zeros((n, 5))
+    rail = _zero_rail(n)
+    Jq = np.zeros((n, 5, 5))
+    Jv = np.zeros((n, 5, 5))
+    for k in range(5):
+        h = 1e-6
+        dq = z.copy()
+        dq[:, k] = h
+        Jq[:, :, k] = (_kernel(model, dq, z, rail, V)[0] - _kernel(model, -dq, z, rail, V)[0]) / (2 * h)
+        hv = 1e-4
+        dv = z.copy()
+        dv[:, k] = hv
+        Jv[:, :, k] = (_kernel(model, z, dv, rail, V)[0] - _kernel(model, z, -dv, rail, V)[0]) / (2 * hv)
+    dt = model.dt
+    c0, c1 = 1.0 / (BETA * dt**2), GAMMA / (BETA * dt)
+    Keff = model.K + c1 * model.C + c0 * model.M
+    for w in range(n):
+        d = model.ws_dofs[w]
+        Keff[model.ws_coach[w]][np.ix_(d, d)] -= Jq[w] + c1 * Jv[w]
+    return np.linalg.inv(Keff)
+
+
+def initial_state(model: TrainBridgeModel, speed: float, start_x: float) -> TrainBridgeState:
+    """The train in equilibrium with its head at ``start_x`` on rigid, level approach
+    track, moving at ``speed``; the bridge at rest."""
+    n = model.n_ws
+    z5 = np.zeros((n, 5))
+    rl = _kernel(model, z5, z5, _zero_rail(n), speed)[2]
+    z = np.zeros(model.M.shape[:2])
+    return TrainBridgeState(0.0, float(start_x), float(speed), z, z.copy(), z.copy(),
+                            NewmarkState.at_rest(model.structure.n), rl)
+
+
+def _rails_at(model: TrainBridgeModel, x: np.ndarray, V: float):
+    """Irregularity of both rails at wheel positions x: z, y and their time rates."""
+    if model.rails is None:
+        z = np.zeros(x.size)
+        return z, z, z, z, z, z, z, z, z
+    r = model.rails
+    g = r["x"]
+    vals = [np.interp(x, g, r[k], left=0.0, right=0.0) for k in
+            ("z_left", "z_right", "y_left", "y_right", "dz_left", "dz_right", "dy_left", "dy_right")]
+    zL, zR, yL, yR, dzL, dzR, dyL, dyR = vals
+    psi = 0.5 * (dyL + dyR)
+    return zL, zR, yL, yR, V * dzL, V * dzR, V * dyL, V * dyR, psi
+
+
+def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> dict:
+    """Advance the coupled system by one step; ``accel`` (m/s^2) changes the speed.
+
+    Returns the step's outputs: wheel forces ``wheel`` (n_ws, 2, 4: Q, Y, N, Fx), car
+    body accelerations ``carbody_acc`` (n_c, 2 points, 2: lateral, vertical), bridge
+    sensor displacement/acceleration, the impact force and the iteration count.
+    """
+    dt = model.dt
+    V0 = st.V
+    V1 = max(V0 + accel * dt, 0.0)
+    Vm = 0.5 * (V0 + V1)
+    t1 = st.t + dt
+    s1 = st.s + Vm * dt
+    x = s1 + model.ws_offsets
+    zLi, zRi, yLi, yRi, zLdi, zRdi, yLdi, yRdi, psi = _rails_at(model, x, V1)
+
+    # deck points under the wheels (left and right rail of each wheelset on the deck)
+    on = np.flatnonzero(model.sampler.on_deck(x))
+    n_on = on.size
+    op = model.structure
+    if n_on:
+        xp = np.repeat(x[on], 2)
+        offs = np.tile(model.rail_offsets, (n_on, 1))
+        coef, idx = model.sampler.sample(xp, offs)
+        h = 1e-3
+        cp, _ = model.sampler.sample(xp + h, offs)
+        cm, _ = model.sampler.sample(xp - h, offs)
+        B = op.point_operator(coef[:, 1:3, :], idx)               # (n_on*2*2, n)
+        Bx = op.point_operator((cp - cm)[:, 1:3, :] / (2 * h), idx)
+    # vessel impact
+    amp = 0.0
+    imp = model.impact
+    if imp is not None:
+        if imp.trigger == "train_over_pier":
+            xc = s1 + model.train.coach_x[0]
+            if st.t_impact is None and xc >= imp.pier_x:
+                st.t_impact = t1 - (xc - imp.pier_x) / max(Vm, 1e-9)
+        elif st.t_impact is None:
+            st.t_impact = imp.start_time_s
+        if st.t_impact is not None:
+            amp = float(imp.force(t1 - st.t_impact + imp.force.start_time_s))
+    f_event = imp.pattern_gen[:, 0] * amp if imp is not None else 0.0
+    resid_pts = None
+    if imp is not None and imp.residual is not None and n_on:
+        resid_pts = np.einsum("kcj,kj->kc", coef[:, 1:3, :], imp.residual[idx, 0]).ravel() * amp
+
+    # tangent for this speed
+    key = round(V1, 1)
+    if key not in st._tangent:
+        st._tangent.clear()
+        st._tangent[key] = _tangent(model, V1)
+    Kinv = st._tangent[key]
+
+    c0 = 1.0 / (BETA * dt**2)
+    q, v, a = st.q, st.v, st.a
+    q1 = q + dt * v + 0.5 * dt**2 * a
+    rail_force = st.rail_force.copy()
+    integ = model.bridge_integrator
+    it = 0
+    dF = np.inf
+    for it in range(1, model.max_iter + 1):
+        fb = np.zeros(op.n) + f_event
+        if n_on:
+            fb = fb + B.T @ rail_force[on].reshape(-1)
+        ub, vb, ab = integ.trial(st.bridge, fb)
+        zL, zR, yL, yR = zLi.copy(), zRi.copy(), yLi.copy(), yRi.copy()
+        zLd, zRd, yLd, yRd = zLdi.copy(), zRdi.copy(), yLdi.copy(), yRdi.copy()
+        if n_on:
+            d = B @ ub
+            if resid_pts is not None:
+                d = d + resid_pts
+            vel = B @ vb + V1 * (Bx @ ub)
+            d = d.reshape(n_on, 2, 2)
+            vel = vel.reshape(n_on, 2, 2)
+            yL[on] += d[:, 0, 0]; zL[on] += d[:, 0, 1]; yR[on] += d[:, 1, 0]; zR[on] += d[:, 1, 1]
+            yLd[on] += vel[:, 0, 0]; zLd[on] += vel[:, 0, 1]; yRd[on] += vel[:, 1, 0]
+            zRd[on] += vel[:, 1, 1]
+        rail = dict(yL=yL, yR=yR, zt=0.5 * (zL + zR), phit=(zL - zR) / (2 * model.e0),
+                    ydt=0.5 * (yLd + yRd), zdt=0.5 * (zLd + zRd),
+                    phidt=(zLd - zRd) / (2 * model.e0), psit=psi)
+        a1 = c0 * (q1 - q - dt * v) - (0.5 / BETA - 1.0) * a
+        v1 = v + dt * ((1.0 - GAMMA) * a + GAMMA * a1)
+        qw, vw = _ws_kinematics(model, q1, v1)
+        gen, wheel, rl, status = _kernel(model, qw, vw, rail, V1)
+        if status.any():
+            w = int(np.flatnonzero(status)[0])
+            raise DivergenceError(
+                f"wheelset {w + 1} left the contact table (|y - y_rail| > "
+                f"{model.table.y[-1] * 1e3:.0f} mm) at t = {t1:.4f} s: flange climbing "
+                f"(derailment) or a numerical instability; reduce solver.dt_s (now {dt:g} s)")
+        F = np.zeros_like(q1)
+        np.add.at(F, (model.ws_coach[:, None], model.ws_dofs),
+                  gen - model.gen0[int(V1 >= model.v_min)])
+        d_b = np.einsum("cij,cj->ci", model.bump_rows, q1)
+        fbump = bumpstop_force(d_b, model.bump_par[:, None, 0], model.bump_par[:, None, 1],
+                               model.bump_par[:, None, 2])
+        F -= np.einsum("cij,ci->cj", model.bump_rows, fbump)
+        R = (np.einsum("cij,cj->ci", model.M, a1) + np.einsum("cij,cj->ci", model.C, v1)
+             + np.einsum("cij,cj->ci", model.K, q1) - F)
+        dq = -np.einsum("cij,cj->ci", Kinv, R)
+        q1 = q1 + dq
+        dF = float(np.abs(rl - rail_force).max())
+        rail_force = rl
+        if not np.isfinite(q1).all() or np.abs(q1).max() > 1.0:
+            raise DivergenceError(f"vehicle response diverged at t = {t1:.4f} s; reduce "
+                                  f"solver.dt_s (now {dt:g} s)")
+        if dF < model.tol * model.Q0.max() and np.abs(dq).max() < 1e-9:
+            break
+    # commit
+    a1 = c0 * (q1 - q - dt * v) - (0.5 / BETA - 1.0) * a
+    v1 = v + dt * ((1.0 - GAMMA) * a + GAMMA * a1)
+    st.q, st.v, st.a = q1, v1, a1
+    st.bridge.u, st.bridge.v, st.bridge.a = ub, vb, ab
+    st.bridge.t = t1
+    st.rail_force = rail_force
+    st.t, st.s, st.V = t1, s1, V1
+    st.max_iterations = max(st.max_iterations, it)
+    st.max_force_residual_N = max(st.max_force_residual_N, dF)
+    # outputs
+    acc = a1[:, :5]                                   # body 0: the car body
+    xs = model.carbody_x
+    cb = np.stack([acc[:, None, 0] + acc[:, None, 4] * xs,        # lateral: y'' + x psi''
+                   acc[:, None, 1] - acc[:, None, 3] * xs], axis=-1)   # vertical: z'' - x theta''
+    sens_d = model.sensor_obs @ ub
+    if imp is not None and imp.residual is not None and model.sensors.S.shape[0]:
+        sens_d = sens_d + np.asarray(model.sensors.S @ imp.residual[:, 0]).ravel() * amp
+    return {"wheel": wheel, "carbody_acc": cb, "sensor_disp": sens_d,
+            "sensor_acc": model.sensor_obs @ ab, "impact_N": amp, "iterations": it,
+            "x": x, "wheelset_lateral": qw[:, 0] - 0.5 * (yL + yR)}
+
+
+@dataclass
+class TrainResult:
+    """Time histories of a coupled run (SI)."""
+
+    time_s: np.ndarray
+    head_x_m: np.ndarray
+    speed_m_s: np.ndarray
+    Q: np.ndarray                 # (n_t, n_ws, 2) vertical wheel-rail force on the rail
+    Y: np.ndarray                 # (n_t, n_ws, 2) lateral force on the rail, outward +
+    Q0: np.ndarray                # (n_ws,)
+    carbody_acc: np.ndarray       # (n_t, n_c, 2, 2): points above bogies, (lat, vert)
+    wheelset_lateral: np.ndarray  # (n_t, n_ws) relative to the track centre
+    ws_offsets: np.ndarray
+    sensor_names: tuple[str, ...]
+    sensor_disp: np.ndarray       # (n_t, n_s, 3)
+    sensor_acc: np.ndarray
+    impact_N: np.ndarray
+    solver: str
+    max_iterations: int
+    max_force_residual_N: float
+    bridge_length_m: float
+
+    @property
+    def wheel_x(self) -> np.ndarray:
+        """(n_t, n_ws) position of each wheelset along the line."""
+        return self.head_x_m[:, None] + self.ws_offsets[None, :]
+
+    def on_bridge(self) -> np.ndarray:
+        x = self.wheel_x
+        return (x >= 0.0) & (x <= self.bridge_length_m)
+
+    def lateral_axle_force(self) -> np.ndarray:
+        """(n_t, n_ws) sum of the lateral forces on the two rails, track axes (N)."""
+        return self.Y[:, :, 0] - self.Y[:, :, 1]
+
+
+def simulate(model: TrainBridgeModel, st: TrainBridgeState, n_steps: int, *,
+             progress: bool = False, record_every: int = 1, solver: str = "",
+             bridge_length: float = 0.0) -> TrainResult:
+    """Run ``n_steps`` steps at constant speed and record every ``record_every``-th."""
+    rec: dict[str, list] = {k: [] for k in ("t", "s", "V", "Q", "Y", "cb", "yw", "sd", "sa", "imp")}
+
+    def keep(out):
+        rec["t"].append(st.t); rec["s"].append(st.s); rec["V"].append(st.V)
+        rec["Q"].append(out["wheel"][:, :, 0]); rec["Y"].append(out["wheel"][:, :, 1])
+        rec["cb"].append(out["carbody_acc"]); rec["yw"].append(out["wheelset_lateral"])
+        ns = len(model.sensors.names)
+        rec["sd"].append(out["sensor_disp"].reshape(ns, 3))
+        rec["sa"].append(out["sensor_acc"].reshape(ns, 3))
+        rec["imp"].append(out["impact_N"])
+
+    for i in tqdm(range(n_steps), disable=not progress, desc=f"train-bridge ({solver})",
+                  unit="step", mininterval=0.5):
+        out = step(model, st)
+        if i % record_every == 0 or i == n_steps - 1:
+            keep(out)
+    arr = {k: np.asarray(v) for k, v in rec.items()}
+    return TrainResult(arr["t"], arr["s"], arr["V"], arr["Q"], arr["Y"], model.Q0, arr["cb"],
+                       arr["yw"], model.ws_offsets, model.sensors.names, arr["sd"], arr["sa"],
+                       arr["imp"], solver, st.max_iterations, st.max_force_residual_N,
+                       bridge_length)
+
+
+def compile_model(train: Train, table: ContactTable, structure: StructureOperator,
+                  sensors: SensorSet, dt: float, *, rail_offsets: np.ndarray,
+                  irregularity: TrackIrregularity | None = None, impact: ImpactSetup | None = None,
+                  mu: float = 0.3, fastsim: bool = False, tol: float = 1e-6) -> TrainBridgeModel:
+    """Assemble the coupled model from its parts."""
+    coaches = train.coaches
+    if len({c.n_dof for c in coaches}) != 1:
+        raise ValueError("every vehicle of a train must have the same number of dofs")
+    M = np.array([c.M for c in coaches])
+    K = np.array([c.K for c in coaches])
+    C = np.array([c.C for c in coaches])
+    bump = np.array([c.bump_rows for c in coaches])
+    bump_par = np.array([c.bump_par for c in coaches])
+    Q0 = train.static_wheel_loads
+    a0 = static_approach(table, Q0)
+    n_ws = Q0.size
+    rails = None
+    if irregularity is not None:
+        r = irregularity.rails()
+        rails = {"x": irregularity.x_m, **r}
+    sampler = DeckSampler(structure.fe)
+    model = TrainBridgeModel(
+        train=train, M=M, K=K, C=C, bump_rows=bump, bump_par=bump_par, table=table,
+        tab=pack_table(table), Q0=Q0, a0=a0, gen0=np.zeros((n_ws, 5)),
+        ws_offsets=train.wheelset_offsets,
+        ws_coach=np.concatenate([np.full(len(c.wheelset_bodies), i) for i, c in enumerate(coaches)]),
+        ws_dofs=np.vstack([c.wheelset_dofs(k) for c in coaches for k in range(len(c.wheelset_bodies))]),
+        carbody_x=np.array([[c.params.half_bogie_distance, -c.params.half_bogie_distance]
+                            if c.params else [0.0, 0.0] for c in coaches]),
+        rails=rails, structure=structure,
+        bridge_integrator=Newmark(structure.M, structure.C, structure.K, dt),
+        sampler=sampler, rail_offsets=np.asarray(rail_offsets, float), sensors=sensors,
+        sensor_obs=structure.observation(sensors.S) if sensors.S.shape[0] else np.zeros((0, structure.n)),
+        impact=impact, dt=dt, tol=tol, mu=mu, fastsim=fastsim, e0=table.e0)
+    # reference (equilibrium) wheel-rail forces on level rigid track, standing and
+    # rolling: rolling adds the spin-creep forces, which do not depend on the speed
+    # (xi_sp = -sin(delta)/r0), so q = 0 is an equilibrium at any constant speed
+    z = np.zeros((n_ws, 5))
+    rail = _zero_rail(n_ws)
+    gen0 = np.stack([_kernel(model, z, z, rail, 0.0)[0],
+                     _kernel(model, z, z, rail, max(1.0, 10 * model.v_min))[0]])
+    return replace(model, gen0=gen0)
+

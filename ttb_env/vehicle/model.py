@@ -1,0 +1,216 @@
+"""Linear 35-dof coach model and trains.
+
+Bodies of a coach (index): 0 car body, 1 front bogie, 2 rear bogie, 3-6 wheelsets
+(front to rear). Each body has five dof ``(y, z, roll, pitch, yaw)`` about its centre of
+mass; the wheelset "pitch" is its spin perturbation, which the axle bearings leave free,
+so no suspension acts on it. Suspension elements are 3D spring-dampers between two
+bodies at their real attachment points (small rotations: a point at ``r`` from the
+centre moves by ``u + theta x r``), plus rotational yaw dampers and anti-roll bars
+between bogie and car body. Lateral bumpstops (free gap, then a stiffness growing
+linearly to ``bumpstop_k`` over ``bumpstop_travel``) are the non-linear part.
+
+Coordinates: x forward (direction of travel), y to the left, z up; every coordinate is
+a deviation from static equilibrium on straight, level, rigid track.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .parameters import COACHES, TRAINS, CoachParams
+
+NDOF_BODY = 5
+N_BODIES = 7
+NDOF_COACH = NDOF_BODY * N_BODIES      # 35
+Y, Z, ROLL, PITCH, YAW = range(5)
+
+
+def point_matrix(r) -> np.ndarray:
+    """3 x 5 map from body dofs ``(y, z, roll, pitch, yaw)`` to the ``(ux, uy, uz)`` of a
+    point at ``r = (rx, ry, rz)`` from the centre of mass (``u + theta x r``)."""
+    rx, ry, rz = r
+    return np.array([[0.0, 0.0, 0.0, rz, -ry],
+                     [1.0, 0.0, -rz, 0.0, rx],
+                     [0.0, 1.0, ry, -rx, 0.0]])
+
+
+@dataclass(frozen=True)
+class CoachModel:
+    """Assembled matrices of one vehicle (a 35-dof coach, or any linear multibody
+    vehicle whose wheelsets are 5-dof bodies) and its geometry.
+
+    Attributes
+    ----------
+    M, K, C : (n, n) arrays
+        Mass, stiffness and damping over the vehicle's dofs (5 per body).
+    body_x, body_z : (n_bodies,) arrays, m
+        Longitudinal position (relative to the vehicle's reference, the car body
+        centre) and height above rail of each body's centre.
+    wheelset_bodies : tuple of int
+        Bodies in contact with the rails, front to rear.
+    static_loads : (n_wheelsets,) array, N
+        Static vertical load of each wheel (both wheels of a wheelset alike).
+    bump_rows : (n_bump, n) array
+        Relative lateral displacement at each bumpstop; ``bump_par`` its gap, travel and
+        final stiffness.
+    """
+
+    params: CoachParams | None
+    M: np.ndarray
+    K: np.ndarray
+    C: np.ndarray
+    body_x: np.ndarray
+    body_z: np.ndarray
+    bump_rows: np.ndarray
+    wheelset_bodies: tuple[int, ...] = (3, 4, 5, 6)
+    static_loads: np.ndarray | None = None
+    bump_par: tuple[float, float, float] = (0.03, 0.02, 5e6)
+    length: float = 0.0
+    name: str = ""
+
+    @property
+    def n_dof(self) -> int:
+        return self.M.shape[0]
+
+    @property
+    def wheelset_x(self) -> np.ndarray:
+        return self.body_x[list(self.wheelset_bodies)]
+
+    def wheelset_dofs(self, k: int) -> np.ndarray:
+        b = self.wheelset_bodies[k]
+        return np.arange(NDOF_BODY * b, NDOF_BODY * (b + 1))
+
+
+def build_coach(p: CoachParams) -> CoachModel:
+    lc, lt = p.half_bogie_distance, p.half_wheelbase
+    body_x = np.array([0.0, lc, -lc, lc + lt, lc - lt, -lc + lt, -lc - lt])
+    body_z = np.array([p.h_c, p.h_b, p.h_b] + [p.wheel_radius] * 4)
+    M = np.zeros((NDOF_COACH, NDOF_COACH))
+    for b, (m, inertia) in enumerate([(p.m_c, p.I_c), (p.m_b, p.I_b), (p.m_b, p.I_b)]
+                                     + [(p.m_w, p.I_w)] * 4):
+        M[5 * b:5 * b + 5, 5 * b:5 * b + 5] = np.diag([m, m, *inertia])
+    K = np.zeros_like(M)
+    C = np.zeros_like(M)
+
+    def rows(body: int, point, free_pitch: bool = False) -> np.ndarray:
+        g = np.zeros((3, NDOF_COACH))
+        r = np.asarray(point, float) - np.array([body_x[body], 0.0, body_z[body]])
+        t = point_matrix(r)
+        if free_pitch:
+            t[:, PITCH] = 0.0
+        g[:, 5 * body:5 * body + 5] = t
+        return g
+
+    def spring(a: int, b: int, point, k, c, wheelset_b: bool = False):
+        g = rows(b, point, wheelset_b) - rows(a, point)
+        K[:] += g.T @ np.diag(k) @ g
+        C[:] += g.T @ np.diag(c) @ g
+
+    def rotational(a: int, b: int, dof: int, k: float, c: float):
+        g = np.zeros(NDOF_COACH)
+        g[5 * b + dof], g[5 * a + dof] = 1.0, -1.0
+        K[:] += k * np.outer(g, g)
+        C[:] += c * np.outer(g, g)
+
+    for bogie in (1, 2):
+        xb = body_x[bogie]
+        for side in (1.0, -1.0):
+            spring(0, bogie, (xb, side * p.secondary_half_span, p.h_s), p.k_s, p.c_s)
+        rotational(0, bogie, YAW, 0.0, p.yaw_damping)
+        rotational(0, bogie, ROLL, p.anti_roll, 0.0)
+        for w in ((3, 4) if bogie == 1 else (5, 6)):
+            for side in (1.0, -1.0):
+                spring(bogie, w, (body_x[w], side * p.primary_half_span, p.wheel_radius),
+                       p.k_p, p.c_p, wheelset_b=True)
+    bump = np.vstack([(rows(b, (body_x[b], 0.0, p.h_s)) - rows(0, (body_x[b], 0.0, p.h_s)))[1]
+                      for b in (1, 2)])
+    return CoachModel(p, M, K, C, body_x, body_z, bump, (3, 4, 5, 6),
+                      np.full(4, p.static_wheel_load()),
+                      (p.bumpstop_gap, p.bumpstop_travel, p.bumpstop_k), p.length, p.name)
+
+
+def sprung_mass_vehicle(m_s: float, k_s: float, c_s: float = 0.0, m_w: float = 1.0,
+                        I_w: float = 1.0, g: float = 9.81) -> CoachModel:
+    """A single sprung mass ``m_s`` on a vertical spring-damper ``k_s``, ``c_s`` over
+    one (light) wheelset of mass ``m_w``: the classic moving-oscillator vehicle (Yang &
+    Yau 1997). The sprung body's other dofs carry a nominal inertia and no stiffness."""
+    M = np.diag([m_s, m_s, 1.0, 1.0, 1.0, m_w, m_w, I_w, I_w, I_w])
+    K = np.zeros((10, 10))
+    C = np.zeros((10, 10))
+    g_row = np.zeros(10)
+    g_row[Z], g_row[5 + Z] = 1.0, -1.0
+    K += k_s * np.outer(g_row, g_row)
+    C += c_s * np.outer(g_row, g_row)
+    # keep the idle sprung-body dofs on the wheelset (stiff, no effect on z)
+    for d in (Y, ROLL, PITCH, YAW):
+        r = np.zeros(10)
+        r[d], r[5 + d] = 1.0, -1.0
+        K += 1e6 * np.outer(r, r)
+    return CoachModel(None, M, K, C, np.zeros(2), np.array([1.0, 0.46]), np.zeros((0, 10)),
+                      (1,), np.array([(m_s + m_w) * g / 2]), length=1.0, name="sprung-mass")
+
+
+def free_wheelset(m_w: float = 1500.0, I_w=(800.0, 100.0, 800.0), g: float = 9.81) -> CoachModel:
+    """One wheelset with no suspension, loaded by its own weight (kinematic tests)."""
+    M = np.diag([m_w, m_w, *I_w])
+    return CoachModel(None, M, np.zeros((5, 5)), np.zeros((5, 5)), np.zeros(1),
+                      np.array([0.46]), np.zeros((0, 5)), (0,), np.array([m_w * g / 2]),
+                      length=1.0, name="free-wheelset")
+
+
+def bumpstop_force(d: np.ndarray, gap: float, travel: float, k_max: float) -> np.ndarray:
+    """Bumpstop force (N, opposing ``d``) for relative lateral displacement ``d`` (m):
+    zero inside the gap, then ``k_max s^2/(2 travel)`` over the progressive travel
+    ``s <= travel`` and linear with ``k_max`` beyond."""
+    s = np.abs(d) - gap
+    f = np.where(s <= 0, 0.0, np.where(s <= travel, k_max * s**2 / (2 * travel),
+                                       k_max * (travel / 2 + (s - travel))))
+    return np.sign(d) * f
+
+
+@dataclass(frozen=True)
+class Train:
+    """An ordered list of coaches; ``coach_x`` is each car body centre's position
+    behind the head of the train (m, negative), so a wheelset of coach ``i`` is at
+    ``s(t) + coach_x[i] + wheelset_x``."""
+
+    name: str
+    coaches: tuple[CoachModel, ...]
+    coach_x: np.ndarray
+
+    @property
+    def n_coaches(self) -> int:
+        return len(self.coaches)
+
+    @property
+    def length(self) -> float:
+        return float(sum(c.length for c in self.coaches))
+
+    @property
+    def wheelset_offsets(self) -> np.ndarray:
+        """(n_coaches * 4,) positions of every wheelset relative to the train head."""
+        return np.concatenate([cx + c.wheelset_x for cx, c in zip(self.coach_x, self.coaches)])
+
+    @property
+    def static_wheel_loads(self) -> np.ndarray:
+        """(n_wheelsets,) Q0 of each wheelset's wheels (N)."""
+        return np.concatenate([c.static_loads for c in self.coaches])
+
+
+def train_of(vehicles, name: str = "custom") -> Train:
+    """A train from vehicle models in running order (head first)."""
+    xs, acc = [], 0.0
+    for m in vehicles:
+        xs.append(-(acc + 0.5 * m.length))
+        acc += m.length
+    return Train(name, tuple(vehicles), np.array(xs))
+
+
+def build_train(name: str, n_coaches: int | None = None) -> Train:
+    """A bundled train (:data:`~ttb_env.vehicle.parameters.TRAINS`), optionally limited
+    to its first ``n_coaches``."""
+    if name not in TRAINS:
+        raise ValueError(f"train.consist = {name!r}: must be one of {', '.join(TRAINS)}")
+    names = TRAINS[name][: n_coaches or None]
+    return train_of([build_coach(COACHES[n]) for n in names], name)
