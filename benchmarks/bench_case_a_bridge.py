@@ -35,7 +35,8 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
-    s = load("sea-bridge-ship-impact", ["event.type='barge'", "solver.duration_s=10"])
+    s = load("sea-bridge-ship-impact", ["train.enabled=false", "solver.dt_s=0.005", "event.type='barge'",
+                                        "solver.duration_s=10"])
     rows = []
     t_build, t_build_min, fe = timed(lambda: build_bridge(s.bridge, {3: [13.0]}), args.repeat)
     rows.append(("model build (assembly)", t_build, t_build_min))

@@ -21,7 +21,8 @@ out = Path(sys.argv[1] if len(sys.argv) > 1 else "out/examples")
 out.mkdir(parents=True, exist_ok=True)
 fig, axes = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
 for col, shape in enumerate(("barge", "bulb")):
-    s = load("sea-bridge-ship-impact", [f"event.type='{shape}'", "event.peak_force_MN=40"])
+    s = load("sea-bridge-ship-impact", ["train.enabled=false", "solver.dt_s=0.005",
+                                        f"event.type='{shape}'", "event.peak_force_MN=40"])
     runs = {kind: run_bridge(s, kind) for kind in ("full", "reduced")}
     for row, sensor in enumerate(("deck_x240", "impact_point")):
         ax = axes[row, col]

@@ -26,7 +26,7 @@ fig, ax = plt.subplots(figsize=(10, 4))
 for label, extra in (("piers +20 degC", []),
                      ("piers +20 degC, deck gradient +10 degC",
                       ["event.gradient='linear'", "event.gradient_delta_T_degC=10"])):
-    s = load("sea-bridge-ship-impact", ["event.type='thermal'", "event.members='piers'",
+    s = load("sea-bridge-ship-impact", ["train.enabled=false", "event.type='thermal'", "event.members='piers'",
                                         "event.delta_T_degC=20", *extra])
     prof = run_bridge(s).thermal["rail_profiles"]
     ax.plot(prof.x_m, 1e3 * prof.vertical_m, label=f"FE: {label}")

@@ -10,6 +10,8 @@ sys.path.insert(0, str(Path(__file__).parent))  # test helpers (opensees_bridge)
 
 SHARED_DATA = Path(__file__).resolve().parents[2] / "shared" / "reference" / "data"
 SLOW_REDUCED = os.environ.get("TTB_SLOW_REDUCED") == "1"
+# case A without its train, at the bridge-only time step of the verification runs
+BRIDGE_ONLY = ["train.enabled=false", "solver.dt_s=0.005"]
 
 
 def reference_data(*parts) -> Path:
@@ -22,7 +24,7 @@ def reference_data(*parts) -> Path:
 
 @pytest.fixture(scope="session")
 def case_a():
-    return load("sea-bridge-ship-impact")
+    return load("sea-bridge-ship-impact", BRIDGE_ONLY)
 
 
 @pytest.fixture(scope="session")

@@ -3,6 +3,8 @@ vs an independent OpenSeesPy model of the same published data."""
 import numpy as np
 import pytest
 
+from conftest import BRIDGE_ONLY
+
 from rom import modal_analysis
 from ttb_env.bridge import build_bridge
 from ttb_env.scenario import load
@@ -13,7 +15,7 @@ SHAPES = ("barge", "bulb")
 
 @pytest.mark.parametrize("shape", SHAPES)
 def test_reduced_matches_full_order_for_40MN_impact(shape):
-    s = load("sea-bridge-ship-impact", [f"event.type='{shape}'", "event.peak_force_MN=40"])
+    s = load("sea-bridge-ship-impact", [*BRIDGE_ONLY, f"event.type='{shape}'", "event.peak_force_MN=40"])
     full = run_bridge(s, "full").result
     red = run_bridge(s, "reduced").result
     for name in ("deck_x240", "impact_point"):
@@ -35,7 +37,7 @@ def test_first_ten_frequencies_match_opensees():
     # lumped mass on both sides: OpenSees' consistent beam mass uses rho*J for the
     # torsional inertia where the toolkit uses rho*(Iy+Iz); lumped translational mass
     # plus explicit nodal torsional inertia is the same discrete model in both codes
-    s = load("sea-bridge-ship-impact", ["bridge.mass='lumped'"])
+    s = load("sea-bridge-ship-impact", [*BRIDGE_ONLY, "bridge.mass='lumped'"])
     osb.build(s, impact_height=13.0)
     f_os = osb.frequencies(10)
     f = modal_analysis(build_bridge(s.bridge, {3: [13.0]}), n_modes=10).frequencies_hz
@@ -47,7 +49,7 @@ def test_first_ten_frequencies_match_opensees():
 @pytest.mark.parametrize("shape", SHAPES)
 def test_full_order_transient_matches_opensees(shape):
     osb = _opensees()
-    s = load("sea-bridge-ship-impact", ["bridge.mass='lumped'", f"event.type='{shape}'",
+    s = load("sea-bridge-ship-impact", [*BRIDGE_ONLY, "bridge.mass='lumped'", f"event.type='{shape}'",
                                         "solver.duration_s=4.0"])
     tags = osb.build(s, impact_height=13.0)
     deck, imp = tags["deck"][240.0], tags["pier"][3][13.0]

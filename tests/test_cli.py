@@ -35,8 +35,8 @@ def test_modes_json_and_plot(tmp_path, capsys):
 
 def test_run_json_out_and_plot(tmp_path, capsys):
     out = tmp_path / "run"
-    assert main(["run", "sea-bridge-ship-impact", "--solver", "full", "--set",
-                 "solver.duration_s=2", "--out", str(out), "--json", "--plot"]) == 0
+    assert main(["run", "sea-bridge-ship-impact", "--solver", "full", "--set", "train.enabled=false",
+                 "--set", "solver.duration_s=2", "--out", str(out), "--json", "--plot"]) == 0
     s = json.loads(capsys.readouterr().out)
     assert {"scenario", "solver", "simulated_time_s", "wall_time_s", "bridge"} <= set(s)
     assert s["solver"] == "full" and s["simulated_time_s"] == pytest.approx(2.0)
@@ -53,7 +53,8 @@ def test_run_json_out_and_plot(tmp_path, capsys):
 
 def test_run_thermal_writes_rail_profiles(tmp_path, capsys):
     out = tmp_path / "th"
-    assert main(["run", "sea-bridge-ship-impact", "--set", "event.type='thermal'", "--set",
+    assert main(["run", "sea-bridge-ship-impact", "--set", "train.enabled=false", "--set",
+                 "event.type='thermal'", "--set",
                  "event.delta_T_degC=20", "--set", "event.members='piers'", "--out", str(out),
                  "--plot"]) == 0
     assert "sea-bridge-ship-impact" in capsys.readouterr().out

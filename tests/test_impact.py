@@ -2,6 +2,8 @@
 import numpy as np
 import pytest
 
+from conftest import BRIDGE_ONLY
+
 from ttb_env.events import barge_shape, bulb_shape, default_impact, read_impact_csv
 from ttb_env.scenario import load
 from ttb_env.simulation import run_bridge
@@ -39,8 +41,8 @@ def test_csv_series_reproduces_the_default_barge(tmp_path):
     p = tmp_path / "barge.csv"
     np.savetxt(p, np.column_stack([imp.t_s, imp.force_N]), delimiter=",", header="t_s,force_norm",
                comments="")
-    a = run_bridge(load("sea-bridge-ship-impact", ["event.type='barge'", "solver.duration_s=3"]))
-    b = run_bridge(load("sea-bridge-ship-impact", ["event.type='csv'", f"event.csv='{p}'",
+    a = run_bridge(load("sea-bridge-ship-impact", [*BRIDGE_ONLY, "event.type='barge'", "solver.duration_s=3"]))
+    b = run_bridge(load("sea-bridge-ship-impact", [*BRIDGE_ONLY, "event.type='csv'", f"event.csv='{p}'",
                                                    "solver.duration_s=3"]))
     # same samples, normalised and re-scaled: equal up to round-off
     np.testing.assert_allclose(b.result.disp, a.result.disp, rtol=0,

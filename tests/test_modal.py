@@ -2,6 +2,8 @@
 import numpy as np
 import pytest
 
+from conftest import BRIDGE_ONLY
+
 from rom import ModalReductor, default_cutoff_hz, modal_analysis
 from ttb_env.bridge import build_bridge
 from ttb_env.scenario import load
@@ -11,7 +13,7 @@ from ttb_env.solver import FullOrderStructure
 @pytest.fixture(scope="module")
 def small_frame():
     # a coarse case-A bridge: few enough dofs to keep *every* mode densely
-    s = load("sea-bridge-ship-impact", ["bridge.deck.element_length_m=40",
+    s = load("sea-bridge-ship-impact", [*BRIDGE_ONLY, "bridge.deck.element_length_m=40",
                                         "bridge.pier.element_length_m=19"])
     return build_bridge(s.bridge)
 

@@ -3,6 +3,8 @@ import json
 
 import pytest
 
+from conftest import BRIDGE_ONLY
+
 from ttb_env.cli import main
 from ttb_env.scenario import (ScenarioError, apply_overrides, bundled_scenarios, load,
                               parse_override, schema_rows)
@@ -32,7 +34,7 @@ MISTAKES = [
 @pytest.mark.parametrize("override,words", MISTAKES, ids=[m[0] for m in MISTAKES])
 def test_bad_input_names_key_value_and_range(override, words, tmp_path, capsys):
     with pytest.raises(ScenarioError) as exc:
-        load("sea-bridge-ship-impact", [override])
+        load("sea-bridge-ship-impact", [*BRIDGE_ONLY, override])
     msg = str(exc.value)
     for w in words:
         assert w in msg, (w, msg)
@@ -85,14 +87,14 @@ def test_required_keys_are_kept_for_later_issues():
 
 
 def test_run_is_a_pure_function_of_its_inputs():
-    a = run_bridge(load("sea-bridge-ship-impact", ["solver.duration_s=2"]))
-    b = run_bridge(load("sea-bridge-ship-impact", ["solver.duration_s=2"]))
+    a = run_bridge(load("sea-bridge-ship-impact", [*BRIDGE_ONLY, "solver.duration_s=2"]))
+    b = run_bridge(load("sea-bridge-ship-impact", [*BRIDGE_ONLY, "solver.duration_s=2"]))
     assert json.dumps(a.summary["bridge"]) == json.dumps(b.summary["bridge"])
 
 
 def test_train_runs_are_refused_clearly_until_the_coupled_solver_exists():
     with pytest.raises(ScenarioError, match="train.enabled"):
-        run_bridge(load("sea-bridge-ship-impact", ["train.enabled=true"]))
+        run_bridge(load("sea-bridge-ship-impact"))
 
 
 def test_docs_list_every_key():

@@ -4,6 +4,8 @@ import math
 import numpy as np
 import pytest
 
+from conftest import BRIDGE_ONLY
+
 from ttb_env.bridge import BeamSection, FrameBuilder, build_bridge
 from ttb_env.events import (gradient_strain, interpolated_support_profile, member_strains,
                             pier_top_rise, rail_profiles, static_solution, thermal_load_vector)
@@ -72,7 +74,7 @@ def test_case_b_interpolation_along_the_line():
 
 
 def test_rail_profiles_follow_deck_deformation(case_a):
-    s = load("sea-bridge-ship-impact", ["event.type='thermal'", "event.members='piers'",
+    s = load("sea-bridge-ship-impact", [*BRIDGE_ONLY, "event.type='thermal'", "event.members='piers'",
                                         "event.delta_T_degC=20"])
     cb = compile_bridge(s)
     run = run_bridge(s)

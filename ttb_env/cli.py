@@ -74,13 +74,16 @@ def cmd_modes(args) -> int:
 
 
 def cmd_run(args) -> int:
-    from .simulation import run_bridge
+    from .simulation import run_bridge, run_train
 
     overrides = list(args.overrides)
     if args.solver:
         overrides.append(f"solver.kind='{args.solver}'")
     scen = load(args.scenario, overrides)       # validation happens before any output
-    run = run_bridge(scen, progress=not args.json and sys.stderr.isatty())
+    progress = not args.json and sys.stderr.isatty()
+    if scen.train.enabled:
+        return _run_train(args, scen, run_train(scen, progress=progress))
+    run = run_bridge(scen, progress=progress)
     out = Path(args.out) if args.out else None
     if out is not None:
         from .output import write_histories, write_rail_profiles
@@ -159,6 +162,33 @@ def cmd_contact(args) -> int:
     return 0
 
 
+def _run_train(args, scen, run) -> int:
+    out = Path(args.out) if args.out else None
+    if out is not None:
+        from .output import write_train_histories
+        write_train_histories(run.result, out, run.summary)
+    if args.plot:
+        from .output import plot_train
+        plot_train(run.result, run.summary, out or Path("ttb-plots"), scen.name)
+    if args.json:
+        print(json.dumps(run.summary, indent=2))
+        return 0
+    s, t = run.summary, run.summary["train"]
+    print(f"{s['scenario']}: {t['consist']} ({t['n_coaches']} coaches) at {t['speed_kmh']:g} km/h, "
+          f"{s['solver']} order, {s['simulated_time_s']:.3g} s simulated in {s['wall_time_s']:.3g} s")
+    if "impact_time_s" in s["event"]:
+        print(f"  impact {s['event']['type']} {s['event']['peak_force_MN']:g} MN at "
+              f"t = {s['event']['impact_time_s']:.3f} s")
+    for key, v in t["exceedances"].items():
+        flag = "EXCEEDED" if v["exceeded"] else "ok"
+        val = "n/a" if v["max"] is None else f"{v['max']:.4g}"
+        print(f"  {key:>24}: max {val:>9} limit {v['limit']:.4g}  {flag}")
+    for name, v in s["bridge"]["sensors"].items():
+        d = v["peak_disp_m"]
+        print(f"  {name:>24}: peak disp y/z = {d['y']*1e3:.3f} / {d['z']*1e3:.3f} mm")
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(prog="ttb", description="Railway bridge runability toolkit.")
     sub = p.add_subparsers(dest="command", required=True)
@@ -192,8 +222,9 @@ def build_parser() -> argparse.ArgumentParser:
     c.set_defaults(func=cmd_contact)
 
     r = sub.add_parser("run", help="run a scenario",
-                       description="Run a scenario. With train.enabled=false the bridge "
-                                   "alone responds to the event.")
+                       description="Run a scenario: a train over the bridge under the event "
+                                   "(runability indices), or with train.enabled=false the "
+                                   "bridge alone.")
     _add_scenario_args(r)
     r.add_argument("--solver", choices=("reduced", "full"), help="structure operator "
                    "(default: the scenario's solver.kind)")

@@ -155,3 +155,85 @@ def plot_contact_table(table, out_dir: Path) -> Path:
     fig.savefig(p, dpi=120)
     plt.close(fig)
     return p
+
+
+def write_train_histories(res, out_dir: Path, summary: dict) -> list[Path]:
+    """``train_histories.npz`` (arrays with units in their names; numpy format, no
+    pickle), ``train_histories.json`` (the array list, shapes, units, meaning) and
+    ``summary.json``."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    arrays = {
+        "time_s": (res.time_s, "s", "time"),
+        "head_x_m": (res.head_x_m, "m", "position of the train head"),
+        "speed_m_s": (res.speed_m_s, "m/s", "train speed"),
+        "wheelset_offset_m": (res.ws_offsets, "m", "wheelset position relative to the head"),
+        "Q_N": (res.Q, "N", "vertical wheel-rail force on the rail [t, wheelset, left/right]"),
+        "Y_N": (res.Y, "N", "lateral force on the rail, positive outwards [t, wheelset, side]"),
+        "Q0_N": (res.Q0, "N", "static wheel load per wheelset"),
+        "carbody_acc_m_s2": (res.carbody_acc, "m/s2",
+                             "car body acceleration above the bogies [t, coach, bogie, lat/vert]"),
+        "wheelset_lateral_m": (res.wheelset_lateral, "m", "wheelset lateral relative to the track"),
+        "sensor_disp_m": (res.sensor_disp, "m", "bridge sensor displacement [t, sensor, xyz]"),
+        "sensor_acc_m_s2": (res.sensor_acc, "m/s2", "bridge sensor acceleration [t, sensor, xyz]"),
+        "impact_force_N": (res.impact_N, "N", "vessel impact force"),
+    }
+    p = out_dir / "train_histories.npz"
+    np.savez_compressed(p, **{k: v[0] for k, v in arrays.items()})
+    meta = {"format": "ttb-train-histories", "format_version": FORMAT_VERSION, "file": p.name,
+            "sensors": list(res.sensor_names), "solver": res.solver,
+            "arrays": [{"name": k, "shape": list(np.shape(v[0])), "unit": v[1], "meaning": v[2]}
+                       for k, v in arrays.items()]}
+    m = out_dir / "train_histories.json"
+    m.write_text(json.dumps(meta, indent=2))
+    sp = out_dir / "summary.json"
+    sp.write_text(json.dumps(summary, indent=2))
+    return [p, m, sp]
+
+
+def plot_train(res, summary: dict, out_dir: Path, title: str = "") -> list[Path]:
+    """Q, Y, Y/Q and dQ/Q0 along the bridge for the critical wheelset, and the
+    per-wheelset maxima."""
+    from .safety import derailment_coefficient, unloading_ratio
+
+    plt = _plt()
+    out_dir.mkdir(parents=True, exist_ok=True)
+    t = summary["train"]
+    w = (t.get("critical_wheelset") or 1) - 1
+    x = res.wheel_x[:, w]
+    on = (x >= 0) & (x <= res.bridge_length_m)
+    Q0 = res.Q0[w]
+    fig, axes = plt.subplots(4, 1, figsize=(9, 9), sharex=True)
+    for side, name in ((0, "left"), (1, "right")):
+        axes[0].plot(x[on], res.Q[on, w, side] / 1e3, label=name)
+        axes[1].plot(x[on], res.Y[on, w, side] / 1e3, label=name)
+        axes[2].plot(x[on], derailment_coefficient(res.Y[on, w, side], res.Q[on, w, side], Q0))
+        axes[3].plot(x[on], unloading_ratio(res.Q[on, w, side], Q0))
+    lim = t["exceedances"]
+    axes[2].axhline(lim["derailment_coefficient"]["limit"], color="r", ls="--", lw=1)
+    axes[3].axhline(lim["unloading_ratio"]["limit"], color="r", ls="--", lw=1)
+    for ax, lab in zip(axes, ("Q [kN]", "Y [kN]", "Y/Q [-]", "dQ/Q0 [-]")):
+        ax.set_ylabel(lab)
+        ax.grid(alpha=0.3)
+    axes[0].legend()
+    axes[-1].set_xlabel("position of the wheelset on the bridge [m]")
+    fig.suptitle(f"{title}: wheelset {w + 1} (critical), {summary['solver']} order")
+    fig.tight_layout()
+    p1 = out_dir / "critical_wheelset.png"
+    fig.savefig(p1, dpi=120)
+    plt.close(fig)
+    per = t["per_wheelset"]
+    fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
+    idx = [r["wheelset"] for r in per]
+    ax[0].bar(idx, [r["max_derailment_coefficient"] or 0 for r in per])
+    ax[1].bar(idx, [r["max_unloading_ratio"] or 0 for r in per])
+    ax[0].set_ylabel("max Y/Q")
+    ax[1].set_ylabel("max dQ/Q0")
+    ax[1].set_xlabel("wheelset")
+    for a in ax:
+        a.grid(alpha=0.3, axis="y")
+    fig.suptitle(f"{title}: maxima per wheelset")
+    fig.tight_layout()
+    p2 = out_dir / "per_wheelset_maxima.png"
+    fig.savefig(p2, dpi=120)
+    plt.close(fig)
+    return [p1, p2]

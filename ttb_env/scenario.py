@@ -161,6 +161,10 @@ class TrackSpec:
     wavelength_max_m: float = spec(0.0, lo=0.0, unit="m", doc="longest wavelength (0 = spectrum band)")
     taper_m: float = spec(20.0, lo=0.0, hi=1000.0, unit="m",
                           doc="irregularity fades in over this length ahead of the train")
+    components: list[str] = spec(factory=lambda: ["vertical", "alignment", "cross_level", "gauge"],
+                                 choices=("vertical", "alignment", "cross_level", "gauge"),
+                                 doc="irregularity components applied (gauge: approximate, "
+                                     "see docs/verification.md)")
 
 
 @dataclass(frozen=True)
@@ -209,7 +213,8 @@ class SafetySpec:
 class EventSpec:
     trigger: str = spec("time", choices=("time", "train_over_pier"),
                         doc="impact starts at start_time_s, or when the first coach's centre "
-                            "of mass is above the impacted pier")
+                            "of mass is above the impacted pier (without a train: at "
+                            "start_time_s)")
     type: str = spec("none", choices=("none", "barge", "bulb", "csv", "thermal", "moving_force"),
                      doc="load event on the bridge")
     peak_force_MN: float = spec(40.0, lo=0, lo_open=True, unit="MN",
@@ -399,8 +404,6 @@ def _check_consistency(s: Scenario) -> None:
     if s.train.enabled and s.solver.dt_s > 0.002:
         raise ScenarioError(f"solver.dt_s = {s.solver.dt_s}: coupled train runs need <= 0.002 s "
                             "(the wheel-rail contact is stiff)")
-    if s.event.trigger == "train_over_pier" and not s.train.enabled:
-        raise ScenarioError("event.trigger = 'train_over_pier': needs train.enabled = true")
     if s.solver.dt_s > s.solver.duration_s:
         raise ScenarioError(f"solver.dt_s = {s.solver.dt_s}: must not exceed solver.duration_s "
                             f"= {s.solver.duration_s}")

@@ -166,7 +166,7 @@ def _event_info(s: Scenario, impact: ImpactForce | None) -> dict:
 
 
 # ---------------------------------------------------------------------- trains
-def irregularity_for(s: Scenario, x_start: float, length: float):
+def irregularity_for(s: Scenario, x_start: float, length: float, components=None):
     """The scenario's random irregularity (seeded by ``s.seed``), scaled to the target
     standard deviations, faded in over ``track.taper_m`` from ``x_start``, or None."""
     from .track import by_name, generate
@@ -183,7 +183,8 @@ def irregularity_for(s: Scenario, x_start: float, length: float):
                                 ("gauge", tr.gauge_std_mm * 1e-3)) if v > 0}
     try:
         irr = generate(spec, x_start, length, seed=s.seed, wavelength_range_m=lam,
-                       dx_m=min(0.05, lam[0] / 4), target_std=target or None)
+                       dx_m=min(0.05, lam[0] / 4), target_std=target or None,
+                       **({"components": components} if components else {}))
     except ValueError as exc:
         raise ScenarioError(f"track: {exc}") from None
     if tr.taper_m > 0:
@@ -204,6 +205,9 @@ def compile_train(s: Scenario, solver: str | None = None):
     from .vehicle import build_train
 
     cb = compile_bridge(s, solver)
+    if not s.track.components:
+        raise ScenarioError("track.components = []: give at least one component or set "
+                            "track.irregularity = 'none'")
     train = build_train(s.train.consist, s.train.n_coaches or None)
     radii = {c.params.wheel_radius for c in train.coaches}
     if len(radii) != 1:
@@ -214,7 +218,7 @@ def compile_train(s: Scenario, solver: str | None = None):
     x0 = s.train.start_x_m
     # the sample starts at the head's start position (so every wheel starts on level
     # track, in static equilibrium) and runs past the bridge end
-    irr = irregularity_for(s, x0, L + 20.0 - x0)
+    irr = irregularity_for(s, x0, L + 20.0 - x0, components=tuple(s.track.components))
     impact = None
     if cb.impact is not None:
         P = cb.loads.patterns

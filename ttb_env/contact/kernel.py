@@ -1,8 +1,13 @@
 """The wheel-rail force kernel shared by every solver (numba).
 
 For each wheelset, given its motion relative to the track, the kernel looks up the
-contact-geometry table (nearest tabulated y, 0.02 mm apart by default, so jumps are not
-smeared), computes the normal force of every patch with Hertz (``N = C_H delta^1.5``,
+contact-geometry table: every patch is interpolated linearly between the two tabulated
+y around it (0.02 mm apart by default) together with the patch at the next point whose
+contact position matches within 1 mm; a patch present at only one of the two points
+(a local minimum of the gap that emerges or vanishes) fades in or out linearly. Forces
+are thus continuous in y (which the implicit coupling iteration needs) and a jump of
+the contact point (tread to flange) is never smeared into a fictitious intermediate
+contact. It then computes the normal force of every patch with Hertz (``N = C_H delta^1.5``,
 zero in separation), the creepages, the Kalker linear forces saturated by
 Shen-Hedrick-Elkins (or FASTSIM), and returns
 
@@ -74,6 +79,7 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
     vertical approach; ``V`` speed (m/s).
     """
     n_y = z0.shape[0]
+    buf = np.zeros(N_FIELDS)
     i00 = int(round(-y_start / dy))
     z00 = z0[i00]
     phi00 = phi0[i00]
@@ -91,76 +97,111 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
                 rail[i, s, 0] = 0.0
                 rail[i, s, 1] = 0.0
             continue
-        w = fc - kc
-        zc = (1.0 - w) * z0[kc] + w * z0[kc + 1] - z00
-        phc = (1.0 - w) * phi0[kc] + w * phi0[kc + 1] - phi00
         for s in range(2):
             sgn = 1.0 if s == 0 else -1.0
-            k = int(round((y_side[i, s] - y_start) / dy))
+            fs = (y_side[i, s] - y_start) / dy
+            k0 = int(math.floor(fs))
+            ws = fs - k0
             Qs = 0.0
             Ys = 0.0
             Ns = 0.0
             Fxs = 0.0
             rl = 0.0
             rv = 0.0
-            if k < 0 or k >= n_y:
+            if k0 < 0 or k0 >= n_y - 1:
                 status[i] = 1
             else:
-                y_tab = y_start + k * dy
-                for p in range(2):
-                    gap = tab[k, s, p, 0]
-                    if not (gap < 1e9):
-                        continue
-                    delta = tab[k, s, p, 1]
-                    r = tab[k, s, p, 2]
-                    e = tab[k, s, p, 3] - y_tab
-                    dt = sgn * delta
-                    approach = a0[i] + zc - z_rel[i] + (phc - phi_rel[i]) * e - gap
-                    cd = math.cos(delta)
-                    dn = approach * cd
-                    if dn <= 0.0:
-                        continue
-                    N = tab[k, s, p, 4] * dn ** 1.5
-                    Fx = 0.0
-                    Fy = 0.0
-                    if V >= v_min:
-                        c13 = N ** (1.0 / 3.0)
-                        a_ = tab[k, s, p, 5] * c13
-                        b_ = tab[k, s, p, 6] * c13
-                        cdt = math.cos(dt)
-                        sdt = math.sin(dt)
-                        xi_x = -(r - r0) / r0 - psid[i] * e / V - r * betad[i] / V
-                        vy = yd_rel[i] + r * phid_rel[i] - V * psi_rel[i]
-                        vz = zd_rel[i] + e * phid_rel[i]
-                        xi_y = (vy * cdt + vz * sdt) / V
-                        xi_sp = (psid[i] * cdt - V / r0 * sdt) / V
-                        if use_fastsim:
-                            Fx, Fy, _ = fastsim_core(xi_x, xi_y, xi_sp, a_, b_, N, mu, G,
-                                                     tab[k, s, p, 7], tab[k, s, p, 8],
-                                                     tab[k, s, p, 9], n_fastsim)
+                y0 = y_start + k0 * dy
+                # rigid axle height and roll for *this* wheel's position on its rail
+                # (the two differ when the gauge varies): consistent with its patches
+                zc = (1.0 - ws) * z0[k0] + ws * z0[k0 + 1] - z00
+                phc = (1.0 - ws) * phi0[k0] + ws * phi0[k0 + 1] - phi00
+                used1 = np.zeros(2, np.bool_)
+                for pass_ in range(2):
+                    for p in range(2):
+                        kk = k0 if pass_ == 0 else k0 + 1
+                        if not (tab[kk, s, p, 0] < 1e9):
+                            continue
+                        weight = 1.0
+                        if pass_ == 0:
+                            # the same patch at the next grid point: the one whose
+                            # contact position is nearest (within 1 mm); interpolate it
+                            qm = -1
+                            best = 1e-3
+                            for q in range(2):
+                                if tab[k0 + 1, s, q, 0] < 1e9 and not used1[q]:
+                                    dyc = abs(tab[k0 + 1, s, q, 3] - tab[k0, s, p, 3])
+                                    if dyc < best:
+                                        best = dyc
+                                        qm = q
+                            if qm >= 0:
+                                used1[qm] = True
+                                for f in range(N_FIELDS):
+                                    buf[f] = (1.0 - ws) * tab[k0, s, p, f] + ws * tab[k0 + 1, s, qm, f]
+                                e = buf[3] - (y0 + ws * dy)
+                            else:
+                                # a patch that ends here fades out over the interval
+                                weight = 1.0 - ws
+                                for f in range(N_FIELDS):
+                                    buf[f] = tab[k0, s, p, f]
+                                e = buf[3] - y0
                         else:
-                            ab = a_ * b_
-                            Fx = -G * ab * tab[k, s, p, 7] * xi_x
-                            Fy = (-G * ab * tab[k, s, p, 8] * xi_y
-                                  - G * ab ** 1.5 * tab[k, s, p, 9] * xi_sp)
-                            eps = _she(Fx, Fy, mu * N)
-                            Fx *= eps
-                            Fy *= eps
-                    sd = math.sin(dt)
-                    cdt = math.cos(dt)
-                    FY = -N * sd + Fy * cdt        # on the wheel, track axes
-                    FZ = N * cdt + Fy * sd
-                    gen[i, 0] += FY
-                    gen[i, 1] += FZ
-                    gen[i, 2] += e * FZ + r * FY
-                    gen[i, 3] += -r * Fx
-                    gen[i, 4] += -e * Fx
-                    Qs += FZ
-                    Ys += -sgn * FY
-                    Ns += N
-                    Fxs += Fx
-                    rl += -FY
-                    rv += -FZ
+                            if used1[p]:
+                                continue
+                            # a patch that starts at the next point fades in
+                            weight = ws
+                            for f in range(N_FIELDS):
+                                buf[f] = tab[k0 + 1, s, p, f]
+                            e = buf[3] - (y0 + dy)
+                        if weight <= 0.0:
+                            continue
+                        gap = buf[0]
+                        delta = buf[1]
+                        r = buf[2]
+                        dt = sgn * delta
+                        approach = a0[i] + zc - z_rel[i] + (phc - phi_rel[i]) * e - gap
+                        dn = approach * math.cos(delta)
+                        if dn <= 0.0:
+                            continue
+                        N = weight * buf[4] * dn ** 1.5
+                        Fx = 0.0
+                        Fy = 0.0
+                        if V >= v_min:
+                            c13 = N ** (1.0 / 3.0)
+                            a_ = buf[5] * c13
+                            b_ = buf[6] * c13
+                            cdt = math.cos(dt)
+                            sdt = math.sin(dt)
+                            xi_x = -(r - r0) / r0 - psid[i] * e / V - r * betad[i] / V
+                            vy = yd_rel[i] + r * phid_rel[i] - V * psi_rel[i]
+                            vz = zd_rel[i] + e * phid_rel[i]
+                            xi_y = (vy * cdt + vz * sdt) / V
+                            xi_sp = (psid[i] * cdt - V / r0 * sdt) / V
+                            if use_fastsim:
+                                Fx, Fy, _ = fastsim_core(xi_x, xi_y, xi_sp, a_, b_, N, mu, G,
+                                                         buf[7], buf[8], buf[9], n_fastsim)
+                            else:
+                                ab = a_ * b_
+                                Fx = -G * ab * buf[7] * xi_x
+                                Fy = -G * ab * buf[8] * xi_y - G * ab ** 1.5 * buf[9] * xi_sp
+                                eps = _she(Fx, Fy, mu * N)
+                                Fx *= eps
+                                Fy *= eps
+                        sd = math.sin(dt)
+                        cdt = math.cos(dt)
+                        FY = -N * sd + Fy * cdt        # on the wheel, track axes
+                        FZ = N * cdt + Fy * sd
+                        gen[i, 0] += FY
+                        gen[i, 1] += FZ
+                        gen[i, 2] += e * FZ + r * FY
+                        gen[i, 3] += -r * Fx
+                        gen[i, 4] += -e * Fx
+                        Qs += FZ
+                        Ys += -sgn * FY
+                        Ns += N
+                        Fxs += Fx
+                        rl += -FY
+                        rv += -FZ
             wheel[i, s, 0] = Qs
             wheel[i, s, 1] = Ys
             wheel[i, s, 2] = Ns

@@ -6,7 +6,11 @@ scenario and never changes; :class:`TrainBridgeState` holds everything that evol
 :func:`step` advances the state by one time step (optionally with a traction/braking
 acceleration, for the Gymnasium environment); :func:`simulate` records a run.
 
-Per step (t -> t + dt), average-acceleration Newmark on both subsystems:
+Per step (t -> t + dt), Newmark on both subsystems: average acceleration for the bridge;
+for the vehicles ``gamma = 0.6, beta = 0.3025``, which damps the wheelset modes on the
+Hertz contact (100-200 Hz, unresolved at dt ~ 1 ms, and excited by every flange
+contact on rigid rails) and leaves the vehicle-body modes (1-10 Hz) undamped to
+``(gamma - 1/2) omega dt / 2 < 2e-3``:
 
 1. the train advances (speed constant over the step); wheel positions, irregularity
    and the deck points under the wheels (Hermite shape functions, rail offsets) are
@@ -42,7 +46,6 @@ from .bridge_only import SensorSet
 from .newmark import DivergenceError, Newmark, NewmarkState
 from .structure import StructureOperator
 
-GAMMA, BETA = 0.5, 0.25
 
 
 @dataclass(frozen=True)
@@ -85,6 +88,8 @@ class TrainBridgeModel:
     dt: float
     tol: float = 1e-6
     max_iter: int = 30
+    gamma: float = 0.6            # vehicle Newmark: dissipates the unresolved contact
+    beta: float = 0.3025          # modes (~100 Hz+), beta = (gamma + 1/2)^2 / 4
     mu: float = 0.3
     v_min: float = 0.1
     fastsim: bool = False
@@ -147,23 +152,28 @@ def _zero_rail(n):
 
 
 def _tangent(model: TrainBridgeModel, V: float) -> np.ndarray:
-    """Inverse effective matrices (n_c, 35, 35) with the contact linearised at speed V."""
+    """Inverse effective matrices (n_c, nd, nd): suspension plus the contact linearised
+    (central differences of the kernel) about equilibrium at speed V. Constant over a
+    run at constant speed; the coupling iteration is a modified Newton on it."""
     n = model.n_ws
-    z = np.zeros((n, 5))
+    qw = np.zeros((n, 5))
+    vw = np.zeros((n, 5))
     rail = _zero_rail(n)
     Jq = np.zeros((n, 5, 5))
     Jv = np.zeros((n, 5, 5))
     for k in range(5):
         h = 1e-6
-        dq = z.copy()
+        dq = np.zeros((n, 5))
         dq[:, k] = h
-        Jq[:, :, k] = (_kernel(model, dq, z, rail, V)[0] - _kernel(model, -dq, z, rail, V)[0]) / (2 * h)
+        Jq[:, :, k] = (_kernel(model, qw + dq, vw, rail, V)[0]
+                       - _kernel(model, qw - dq, vw, rail, V)[0]) / (2 * h)
         hv = 1e-4
-        dv = z.copy()
+        dv = np.zeros((n, 5))
         dv[:, k] = hv
-        Jv[:, :, k] = (_kernel(model, z, dv, rail, V)[0] - _kernel(model, z, -dv, rail, V)[0]) / (2 * hv)
+        Jv[:, :, k] = (_kernel(model, qw, vw + dv, rail, V)[0]
+                       - _kernel(model, qw, vw - dv, rail, V)[0]) / (2 * hv)
     dt = model.dt
-    c0, c1 = 1.0 / (BETA * dt**2), GAMMA / (BETA * dt)
+    c0, c1 = 1.0 / (model.beta * dt**2), model.gamma / (model.beta * dt)
     Keff = model.K + c1 * model.C + c0 * model.M
     for w in range(n):
         d = model.ws_dofs[w]
@@ -249,6 +259,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         st._tangent[key] = _tangent(model, V1)
     Kinv = st._tangent[key]
 
+    GAMMA, BETA = model.gamma, model.beta
     c0 = 1.0 / (BETA * dt**2)
     q, v, a = st.q, st.v, st.a
     q1 = q + dt * v + 0.5 * dt**2 * a
@@ -393,7 +404,8 @@ def simulate(model: TrainBridgeModel, st: TrainBridgeState, n_steps: int, *,
 def compile_model(train: Train, table: ContactTable, structure: StructureOperator,
                   sensors: SensorSet, dt: float, *, rail_offsets: np.ndarray,
                   irregularity: TrackIrregularity | None = None, impact: ImpactSetup | None = None,
-                  mu: float = 0.3, fastsim: bool = False, tol: float = 1e-6) -> TrainBridgeModel:
+                  mu: float = 0.3, fastsim: bool = False, tol: float = 1e-6,
+                  gamma: float = 0.6) -> TrainBridgeModel:
     """Assemble the coupled model from its parts."""
     coaches = train.coaches
     if len({c.n_dof for c in coaches}) != 1:
@@ -423,7 +435,8 @@ def compile_model(train: Train, table: ContactTable, structure: StructureOperato
         bridge_integrator=Newmark(structure.M, structure.C, structure.K, dt),
         sampler=sampler, rail_offsets=np.asarray(rail_offsets, float), sensors=sensors,
         sensor_obs=structure.observation(sensors.S) if sensors.S.shape[0] else np.zeros((0, structure.n)),
-        impact=impact, dt=dt, tol=tol, mu=mu, fastsim=fastsim, e0=table.e0)
+        impact=impact, dt=dt, tol=tol, mu=mu, fastsim=fastsim, e0=table.e0,
+        gamma=gamma, beta=(gamma + 0.5) ** 2 / 4)
     # reference (equilibrium) wheel-rail forces on level rigid track, standing and
     # rolling: rolling adds the spin-creep forces, which do not depend on the speed
     # (xi_sp = -sin(delta)/r0), so q = 0 is an equilibrium at any constant speed
