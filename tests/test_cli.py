@@ -67,3 +67,28 @@ def test_contact_command(tmp_path, capsys):
     assert 0.13 < out["contact"]["equivalent_conicity"] < 0.17
     assert len(out["table"]) == 21 and (tmp_path / "contact_geometry.png").exists()
     assert main(["contact", "nonsense"]) == 2
+
+
+SHORT_TRAIN = ["--set", "train.n_coaches=1", "--set", "train.until='duration'",
+               "--set", "solver.duration_s=1.0", "--set", "event.trigger='time'",
+               "--set", "event.start_time_s=0.2"]
+
+
+def test_run_train_json_out_and_plot(tmp_path, capsys):
+    out = tmp_path / "train"
+    assert main(["run", "sea-bridge-ship-impact", *SHORT_TRAIN, "--out", str(out), "--json",
+                 "--plot"]) == 0
+    s = json.loads(capsys.readouterr().out)
+    t = s["train"]
+    for key in ("max_derailment_coefficient", "max_unloading_ratio", "max_lateral_axle_force_N",
+                "max_carbody_acc_m_s2", "sperling", "per_wheelset", "exceedances"):
+        assert key in t
+    assert set(t["max_carbody_acc_m_s2"]) == {"vertical", "lateral"}
+    assert len(t["per_wheelset"]) == 4 and t["coupling"]["max_iterations"] >= 1
+    assert t["exceedances"]["derailment_coefficient"]["limit"] == 1.2
+    meta = json.loads((out / "train_histories.json").read_text())
+    import numpy as np
+    data = np.load(out / "train_histories.npz")
+    for a in meta["arrays"]:
+        assert list(data[a["name"]].shape) == a["shape"]
+    assert (out / "critical_wheelset.png").exists() and (out / "per_wheelset_maxima.png").exists()

@@ -1,6 +1,8 @@
 """Scenario loading, overrides and validation."""
 import json
 
+import numpy as np
+
 import pytest
 
 from conftest import BRIDGE_ONLY
@@ -102,3 +104,14 @@ def test_docs_list_every_key():
     doc = (Path(__file__).resolve().parents[1] / "docs" / "scenarios.md").read_text()
     missing = [r["key"] for r in schema_rows() if f"`{r['key']}`" not in doc]
     assert not missing, f"run scripts/gen_scenario_keys.py; missing: {missing}"
+
+
+def test_train_run_is_reproducible_and_seeded():
+    from ttb_env.simulation import run_train
+    base = ["train.n_coaches=1", "train.until='duration'", "solver.duration_s=0.8",
+            "event.type='none'", "train.start_x_m=-20"]
+    a = run_train(load("sea-bridge-ship-impact", base)).result
+    b = run_train(load("sea-bridge-ship-impact", base)).result
+    c = run_train(load("sea-bridge-ship-impact", [*base, "seed=1"])).result
+    np.testing.assert_array_equal(a.Q, b.Q)
+    assert not np.allclose(a.Q, c.Q)

@@ -88,3 +88,16 @@ def test_rail_profiles_follow_deck_deformation(case_a):
     assert run.summary["bridge"]["static"] is True
     np.testing.assert_allclose(prof.vertical_left_m, prof.vertical_right_m, atol=1e-12)
     assert cb.fe.n_dof > 0
+
+
+def test_thermal_deformation_reaches_the_train():
+    from ttb_env.simulation import compile_train
+    s = load("sea-bridge-ship-impact", ["event.type='thermal'", "event.members='piers'",
+                                        "event.delta_T_degC=20", "track.irregularity='none'",
+                                        "train.n_coaches=1"])
+    _, model, _, _ = compile_train(s)
+    r = model.rails
+    # the rails over pier 3 sit where the static FE solution put the deck
+    z = np.interp(240.0, r["x"], 0.5 * (r["z_left"] + r["z_right"]))
+    assert z == pytest.approx(pier_top_rise(38.0, 20.0, s.bridge.pier.alpha_T_1_degC), rel=0.05)
+    assert np.interp(-5.0, r["x"], r["z_left"]) == 0.0

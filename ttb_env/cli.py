@@ -176,6 +176,10 @@ def _run_train(args, scen, run) -> int:
     s, t = run.summary, run.summary["train"]
     print(f"{s['scenario']}: {t['consist']} ({t['n_coaches']} coaches) at {t['speed_kmh']:g} km/h, "
           f"{s['solver']} order, {s['simulated_time_s']:.3g} s simulated in {s['wall_time_s']:.3g} s")
+    if t.get("derailment"):
+        d = t["derailment"]
+        print(f"  DERAILMENT: wheelset {d['wheelset']} left the rail head at t = {d['time_s']:.3f} s "
+              "(run stopped there)")
     if "impact_time_s" in s["event"]:
         print(f"  impact {s['event']['type']} {s['event']['peak_force_MN']:g} MN at "
               f"t = {s['event']['impact_time_s']:.3f} s")

@@ -189,6 +189,9 @@ class ContactSpec:
     friction: float = spec(0.3, lo=0, lo_open=True, hi=1.0, unit="-", doc="friction coefficient")
     creep: str = spec("she", choices=("she", "fastsim"),
                       doc="tangential law: Kalker linear + Shen-Hedrick-Elkins, or FASTSIM")
+    normal_damping_Ns_m: float = spec(0.0, lo=0.0, hi=1e7, unit="N s/m",
+                                      doc="normal damping per contact patch, in contact only "
+                                          "(rail-pad damping of a rigid-rail model; 0 = pure Hertz)")
 
 
 @dataclass(frozen=True)
@@ -258,6 +261,9 @@ class SolverSpec:
                             doc="keep modes up to this frequency (0 = max(30 Hz, 1.5 f1, f3))")
     n_modes: int = spec(0, lo=0, doc="keep this many modes instead of a cutoff (0 = use cutoff)")
     static_correction: bool = spec(True, doc="residual-flexibility correction of fixed loads")
+    coupling_tol: float = spec(1e-4, lo=0, lo_open=True, hi=1e-1, unit="-",
+                               doc="wheel-rail force tolerance of the coupling iteration, "
+                                   "relative to the static wheel load")
 
 
 @dataclass(frozen=True)

@@ -217,8 +217,21 @@ def compile_train(s: Scenario, solver: str | None = None):
     L = s.bridge.length_m
     x0 = s.train.start_x_m
     # the sample starts at the head's start position (so every wheel starts on level
-    # track, in static equilibrium) and runs past the bridge end
-    irr = irregularity_for(s, x0, L + 20.0 - x0, components=tuple(s.track.components))
+    # track, in static equilibrium) and covers every position the head reaches
+    V = s.train.speed_m_s
+    t_run = (s.solver.duration_s if s.train.until == "duration"
+             else ((L + 10.0) - (x0 - train.length)) / V)
+    irr = irregularity_for(s, x0, V * t_run + 50.0, components=tuple(s.track.components))
+    if s.event.type == "thermal":
+        # the statically deformed deck is a deterministic rail irregularity on the bridge
+        prof = thermal_state(cb)["rail_profiles"]
+        if irr is None:
+            from .track import TrackIrregularity
+            x = np.arange(x0, x0 + V * t_run + 50.0, 0.05)
+            z = {c: np.zeros_like(x) for c in ("vertical", "alignment", "cross_level", "gauge")}
+            irr = TrackIrregularity(x, z, {c: np.zeros_like(x) for c in z})
+        irr = irr.with_rail_deformation(prof.x_m, prof.vertical_left_m, prof.vertical_right_m,
+                                        prof.lateral_left_m, prof.lateral_right_m)
     impact = None
     if cb.impact is not None:
         P = cb.loads.patterns
@@ -231,13 +244,10 @@ def compile_train(s: Scenario, solver: str | None = None):
                      [0.0, tr.lateral_offset_m - tr.gauge_m / 2, tr.rail_height_m]])
     model = compile_model(train, table, cb.structure, cb.sensors, s.solver.dt_s,
                           rail_offsets=offs, irregularity=irr, impact=impact,
-                          mu=s.contact.friction, fastsim=s.contact.creep == "fastsim")
-    V = s.train.speed_m_s
-    if s.train.until == "passed":
-        distance = (L + 10.0) - (x0 - train.length)
-        n_steps = int(math.ceil(distance / V / s.solver.dt_s))
-    else:
-        n_steps = int(round(s.solver.duration_s / s.solver.dt_s))
+                          mu=s.contact.friction, fastsim=s.contact.creep == "fastsim",
+                          tol=s.solver.coupling_tol,
+                          contact_damping=s.contact.normal_damping_Ns_m)
+    n_steps = int(math.ceil(t_run / s.solver.dt_s - 1e-9))
     return cb, model, initial_state(model, V, x0), n_steps
 
 
@@ -276,6 +286,9 @@ def run_train(s: Scenario, solver: str | None = None, progress: bool = False) ->
                                       "max_force_residual_N": res.max_force_residual_N,
                                       "tolerance_N": model.tol * float(model.Q0.max())},
                          **train_summary(res, limits, sf.filter)}}
+    summary["train"]["derailment"] = res.derailment
+    if res.derailment is not None:
+        summary["train"]["exceedances"]["derailment_coefficient"]["exceeded"] = True
     if state.t_impact is not None:
         summary["event"]["impact_time_s"] = float(state.t_impact)
     return TrainRun(res, summary)

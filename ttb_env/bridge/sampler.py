@@ -12,7 +12,6 @@ from __future__ import annotations
 import numpy as np
 
 from .builders import DECK
-from .elements import skew
 from .model import FrameModel
 
 
@@ -58,7 +57,11 @@ class DeckSampler:
         Rt = np.transpose(self.R[e], (0, 2, 1))
         trans = Rt @ local[:, :3]                                     # global u
         rot = Rt @ local[:, 3:]                                       # global theta
-        off = np.array([skew(r) for r in np.asarray(offsets, float)])
+        r = np.asarray(offsets, float)
+        off = np.zeros((k, 3, 3))
+        off[:, 0, 1], off[:, 0, 2] = -r[:, 2], r[:, 1]
+        off[:, 1, 0], off[:, 1, 2] = r[:, 2], -r[:, 0]
+        off[:, 2, 0], off[:, 2, 1] = -r[:, 1], r[:, 0]
         coef = trans - off @ rot                                      # u + theta x r
         coef = coef * self.mask[e][:, None, :]
         return coef, self.idx[e]

@@ -68,7 +68,7 @@ def _she(Fx, Fy, muN):
 @njit(cache=True)
 def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
                       y_side, y_c, z_rel, phi_rel, yd_rel, zd_rel, phid_rel, psi_rel, psid,
-                      betad, V, G, mu, v_min, use_fastsim, n_fastsim,
+                      betad, V, G, mu, v_min, use_fastsim, n_fastsim, c_n,
                       gen, wheel, rail, status):
     """Fill ``gen`` (n, 5), ``wheel`` (n, 2, 4), ``rail`` (n, 2, 2), ``status`` (n,).
 
@@ -134,8 +134,10 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
                                     if dyc < best:
                                         best = dyc
                                         qm = q
+                            gslope = 0.0
                             if qm >= 0:
                                 used1[qm] = True
+                                gslope = (tab[k0 + 1, s, qm, 0] - tab[k0, s, p, 0]) / dy
                                 for f in range(N_FIELDS):
                                     buf[f] = (1.0 - ws) * tab[k0, s, p, f] + ws * tab[k0 + 1, s, qm, f]
                                 e = buf[3] - (y0 + ws * dy)
@@ -149,6 +151,7 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
                             if used1[p]:
                                 continue
                             # a patch that starts at the next point fades in
+                            gslope = 0.0
                             weight = ws
                             for f in range(N_FIELDS):
                                 buf[f] = tab[k0 + 1, s, p, f]
@@ -160,10 +163,19 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
                         r = buf[2]
                         dt = sgn * delta
                         approach = a0[i] + zc - z_rel[i] + (phc - phi_rel[i]) * e - gap
-                        dn = approach * math.cos(delta)
+                        cdl = math.cos(delta)
+                        dn = approach * cdl
                         if dn <= 0.0:
                             continue
                         N = weight * buf[4] * dn ** 1.5
+                        if c_n > 0.0:
+                            # approach rate: the vehicle's vertical and roll rates, and
+                            # the lateral rate through the slope of the rigid geometry
+                            slope = ((z0[k0 + 1] - z0[k0]) + (phi0[k0 + 1] - phi0[k0]) * e) / dy - gslope
+                            rate = (slope * yd_rel[i] - zd_rel[i] - phid_rel[i] * e) * cdl
+                            N = max(0.0, N + weight * c_n * rate)
+                            if N == 0.0:
+                                continue
                         Fx = 0.0
                         Fy = 0.0
                         if V >= v_min:

@@ -136,9 +136,9 @@ def train_summary(res, limits: Limits, filter: str = "none") -> dict:
     lift = bool(np.any((Q <= 0.0) & on[:, :, None]))
 
     def nanmax(a, axis=None):
-        if np.all(np.isnan(a)):
-            return np.full(np.shape(np.nanmax(np.zeros_like(a), axis=axis)), np.nan) if axis is not None else math.nan
-        return np.nanmax(a, axis=axis)
+        """Maximum ignoring NaN (samples off the bridge or unloaded); NaN if none."""
+        m = np.max(np.where(np.isnan(a), -np.inf, a), axis=axis)
+        return np.where(np.isneginf(m), np.nan, m)
 
     per_ws = []
     yq_ws = nanmax(yq_on, axis=(0, 2)) if yq_on.size else []

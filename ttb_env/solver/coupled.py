@@ -32,6 +32,7 @@ track stays exactly in equilibrium: at rest with ``Q = Q0``.
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
+from time import perf_counter
 
 import numpy as np
 from tqdm.auto import tqdm
@@ -43,7 +44,7 @@ from ..events.impact import ImpactForce
 from ..track.irregularity import TrackIrregularity
 from ..vehicle.model import Train, bumpstop_force
 from .bridge_only import SensorSet
-from .newmark import DivergenceError, Newmark, NewmarkState
+from .newmark import DivergenceError, Newmark, NewmarkState, WheelsetOffTable
 from .structure import StructureOperator
 
 
@@ -86,8 +87,9 @@ class TrainBridgeModel:
     sensor_obs: object
     impact: ImpactSetup | None
     dt: float
-    tol: float = 1e-6
+    tol: float = 1e-4
     max_iter: int = 30
+    contact_damping: float = 0.0  # N s/m per patch, in contact only (0: pure Hertz)
     gamma: float = 0.6            # vehicle Newmark: dissipates the unresolved contact
     beta: float = 0.3025          # modes (~100 Hz+), beta = (gamma + 1/2)^2 / 4
     mu: float = 0.3
@@ -118,6 +120,8 @@ class TrainBridgeState:
     _tangent: dict = field(default_factory=dict)
     max_iterations: int = 0
     max_force_residual_N: float = 0.0
+    timing: dict = field(default_factory=lambda: {"structure_s": 0.0, "vehicle_contact_s": 0.0,
+                                                   "steps": 0, "iterations": 0})
 
 
 def _ws_kinematics(model: TrainBridgeModel, q, v):
@@ -142,7 +146,7 @@ def _kernel(model: TrainBridgeModel, qw, vw, rail, V):
                       qw[:, 2] - rail["phit"], vw[:, 0] - rail["ydt"], vw[:, 1] - rail["zdt"],
                       vw[:, 2] - rail["phidt"], qw[:, 4] - rail["psit"], vw[:, 4].copy(),
                       vw[:, 3].copy(), float(V), t.materials.G, model.mu, model.v_min,
-                      model.fastsim, 20, gen, wheel, rl, status)
+                      model.fastsim, 20, model.contact_damping, gen, wheel, rl, status)
     return gen, wheel, rl, status
 
 
@@ -213,6 +217,8 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     body accelerations ``carbody_acc`` (n_c, 2 points, 2: lateral, vertical), bridge
     sensor displacement/acceleration, the impact force and the iteration count.
     """
+    tick = perf_counter()
+    t_struct = 0.0
     dt = model.dt
     V0 = st.V
     V1 = max(V0 + accel * dt, 0.0)
@@ -235,6 +241,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         cm, _ = model.sampler.sample(xp - h, offs)
         B = op.point_operator(coef[:, 1:3, :], idx)               # (n_on*2*2, n)
         Bx = op.point_operator((cp - cm)[:, 1:3, :] / (2 * h), idx)
+    t_struct += perf_counter() - tick
     # vessel impact
     amp = 0.0
     imp = model.impact
@@ -268,6 +275,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     it = 0
     dF = np.inf
     for it in range(1, model.max_iter + 1):
+        t0 = perf_counter()
         fb = np.zeros(op.n) + f_event
         if n_on:
             fb = fb + B.T @ rail_force[on].reshape(-1)
@@ -284,6 +292,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
             yL[on] += d[:, 0, 0]; zL[on] += d[:, 0, 1]; yR[on] += d[:, 1, 0]; zR[on] += d[:, 1, 1]
             yLd[on] += vel[:, 0, 0]; zLd[on] += vel[:, 0, 1]; yRd[on] += vel[:, 1, 0]
             zRd[on] += vel[:, 1, 1]
+        t_struct += perf_counter() - t0
         rail = dict(yL=yL, yR=yR, zt=0.5 * (zL + zR), phit=(zL - zR) / (2 * model.e0),
                     ydt=0.5 * (yLd + yRd), zdt=0.5 * (zLd + zRd),
                     phidt=(zLd - zRd) / (2 * model.e0), psit=psi)
@@ -293,10 +302,11 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         gen, wheel, rl, status = _kernel(model, qw, vw, rail, V1)
         if status.any():
             w = int(np.flatnonzero(status)[0])
-            raise DivergenceError(
+            raise WheelsetOffTable(
                 f"wheelset {w + 1} left the contact table (|y - y_rail| > "
                 f"{model.table.y[-1] * 1e3:.0f} mm) at t = {t1:.4f} s: flange climbing "
-                f"(derailment) or a numerical instability; reduce solver.dt_s (now {dt:g} s)")
+                f"(derailment), or a numerical instability if it persists at a smaller "
+                f"solver.dt_s (now {dt:g} s)", t1, w + 1)
         F = np.zeros_like(q1)
         np.add.at(F, (model.ws_coach[:, None], model.ws_dofs),
                   gen - model.gen0[int(V1 >= model.v_min)])
@@ -313,7 +323,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         if not np.isfinite(q1).all() or np.abs(q1).max() > 1.0:
             raise DivergenceError(f"vehicle response diverged at t = {t1:.4f} s; reduce "
                                   f"solver.dt_s (now {dt:g} s)")
-        if dF < model.tol * model.Q0.max() and np.abs(dq).max() < 1e-9:
+        if dF < model.tol * model.Q0.max():
             break
     # commit
     a1 = c0 * (q1 - q - dt * v) - (0.5 / BETA - 1.0) * a
@@ -324,6 +334,11 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     st.rail_force = rail_force
     st.t, st.s, st.V = t1, s1, V1
     st.max_iterations = max(st.max_iterations, it)
+    tm = st.timing
+    tm["structure_s"] += t_struct
+    tm["vehicle_contact_s"] += perf_counter() - tick - t_struct
+    tm["steps"] += 1
+    tm["iterations"] += it
     st.max_force_residual_N = max(st.max_force_residual_N, dF)
     # outputs
     acc = a1[:, :5]                                   # body 0: the car body
@@ -359,6 +374,7 @@ class TrainResult:
     max_iterations: int
     max_force_residual_N: float
     bridge_length_m: float
+    derailment: dict | None = None
 
     @property
     def wheel_x(self) -> np.ndarray:
@@ -389,23 +405,32 @@ def simulate(model: TrainBridgeModel, st: TrainBridgeState, n_steps: int, *,
         rec["sa"].append(out["sensor_acc"].reshape(ns, 3))
         rec["imp"].append(out["impact_N"])
 
+    derailment = None
     for i in tqdm(range(n_steps), disable=not progress, desc=f"train-bridge ({solver})",
                   unit="step", mininterval=0.5):
-        out = step(model, st)
+        try:
+            out = step(model, st)
+        except WheelsetOffTable as exc:
+            # a result, not a failure: keep what was computed up to the derailment
+            derailment = {"time_s": exc.time_s, "wheelset": exc.wheelset,
+                          "head_x_m": st.s, "message": str(exc)}
+            break
         if i % record_every == 0 or i == n_steps - 1:
             keep(out)
+    if not rec["t"]:
+        raise DivergenceError(derailment["message"] if derailment else "no step was computed")
     arr = {k: np.asarray(v) for k, v in rec.items()}
     return TrainResult(arr["t"], arr["s"], arr["V"], arr["Q"], arr["Y"], model.Q0, arr["cb"],
                        arr["yw"], model.ws_offsets, model.sensors.names, arr["sd"], arr["sa"],
                        arr["imp"], solver, st.max_iterations, st.max_force_residual_N,
-                       bridge_length)
+                       bridge_length, derailment)
 
 
 def compile_model(train: Train, table: ContactTable, structure: StructureOperator,
                   sensors: SensorSet, dt: float, *, rail_offsets: np.ndarray,
                   irregularity: TrackIrregularity | None = None, impact: ImpactSetup | None = None,
-                  mu: float = 0.3, fastsim: bool = False, tol: float = 1e-6,
-                  gamma: float = 0.6) -> TrainBridgeModel:
+                  mu: float = 0.3, fastsim: bool = False, tol: float = 1e-4,
+                  gamma: float = 0.6, contact_damping: float = 0.0) -> TrainBridgeModel:
     """Assemble the coupled model from its parts."""
     coaches = train.coaches
     if len({c.n_dof for c in coaches}) != 1:
@@ -436,7 +461,7 @@ def compile_model(train: Train, table: ContactTable, structure: StructureOperato
         sampler=sampler, rail_offsets=np.asarray(rail_offsets, float), sensors=sensors,
         sensor_obs=structure.observation(sensors.S) if sensors.S.shape[0] else np.zeros((0, structure.n)),
         impact=impact, dt=dt, tol=tol, mu=mu, fastsim=fastsim, e0=table.e0,
-        gamma=gamma, beta=(gamma + 0.5) ** 2 / 4)
+        gamma=gamma, beta=(gamma + 0.5) ** 2 / 4, contact_damping=contact_damping)
     # reference (equilibrium) wheel-rail forces on level rigid track, standing and
     # rolling: rolling adds the spin-creep forces, which do not depend on the speed
     # (xi_sp = -sin(delta)/r0), so q = 0 is an equilibrium at any constant speed

@@ -14,6 +14,16 @@ class DivergenceError(RuntimeError):
     """The integration produced non-finite or runaway values."""
 
 
+class WheelsetOffTable(DivergenceError):
+    """A wheelset left the lateral range of the contact table (flange climbing): the
+    coupled simulation records a derailment and stops there."""
+
+    def __init__(self, message: str, time_s: float, wheelset: int):
+        super().__init__(message)
+        self.time_s = time_s
+        self.wheelset = wheelset
+
+
 @dataclass
 class NewmarkState:
     """Mutable state: time (s) and generalised displacement, velocity, acceleration."""
