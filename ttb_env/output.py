@@ -59,6 +59,14 @@ def _plt():
     return plt
 
 
+def _save(fig, path: Path, dpi: int = 120) -> Path:
+    """Lay out, write and close a figure."""
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    _plt().close(fig)
+    return path
+
+
 def plot_histories(result: BridgeResult, out_dir: Path, title: str = "") -> list[Path]:
     """One figure of displacement and one of acceleration histories (y and z) per sensor."""
     plt = _plt()
@@ -74,10 +82,7 @@ def plot_histories(result: BridgeResult, out_dir: Path, title: str = "") -> list
         axes[0].legend(fontsize=8, ncol=2)
         axes[-1].set_xlabel("time [s]")
         fig.suptitle(f"{title} ({result.solver} order)")
-        fig.tight_layout()
-        p = out_dir / f"{q}_histories.png"
-        fig.savefig(p, dpi=120)
-        plt.close(fig)
+        p = _save(fig, out_dir / f"{q}_histories.png", 120)
         paths.append(p)
     return paths
 
@@ -94,10 +99,7 @@ def plot_rail_profiles(profiles, out_dir: Path, title: str = "") -> Path:
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.suptitle(f"{title}: thermal rail deformation")
-    fig.tight_layout()
-    p = out_dir / "rail_profiles.png"
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
+    p = _save(fig, out_dir / "rail_profiles.png")
     return p
 
 
@@ -124,10 +126,7 @@ def plot_modes(fe, basis, out_dir: Path, n: int, title: str = "") -> list[Path]:
                            max(np.ptp(xyz[:, 2]), 0.15 * span)))
         ax.set_title(f"{title} mode {m + 1}: {basis.frequencies_hz[m]:.3f} Hz, "
                      f"{basis.dominant[m]}")
-        fig.tight_layout()
-        p = out_dir / f"mode_{m + 1:02d}.png"
-        fig.savefig(p, dpi=110)
-        plt.close(fig)
+        p = _save(fig, out_dir / f"mode_{m + 1:02d}.png", 110)
         paths.append(p)
     return paths
 
@@ -150,10 +149,7 @@ def plot_contact_table(table, out_dir: Path) -> Path:
     for ax in axes:
         ax.grid(alpha=0.3)
     fig.suptitle(f"{table.name}: conicity {table.conicity():.3f} at 3 mm")
-    fig.tight_layout()
-    p = out_dir / "contact_geometry.png"
-    fig.savefig(p, dpi=120)
-    plt.close(fig)
+    p = _save(fig, out_dir / "contact_geometry.png")
     return p
 
 
@@ -217,10 +213,7 @@ def plot_train(res, summary: dict, out_dir: Path, title: str = "") -> list[Path]
     axes[0].legend()
     axes[-1].set_xlabel("position of the wheelset on the bridge [m]")
     fig.suptitle(f"{title}: wheelset {w + 1} (critical), {summary['solver']} order")
-    fig.tight_layout()
-    p1 = out_dir / "critical_wheelset.png"
-    fig.savefig(p1, dpi=120)
-    plt.close(fig)
+    p1 = _save(fig, out_dir / "critical_wheelset.png")
     per = t["per_wheelset"]
     fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)
     idx = [r["wheelset"] for r in per]
@@ -232,8 +225,5 @@ def plot_train(res, summary: dict, out_dir: Path, title: str = "") -> list[Path]
     for a in ax:
         a.grid(alpha=0.3, axis="y")
     fig.suptitle(f"{title}: maxima per wheelset")
-    fig.tight_layout()
-    p2 = out_dir / "per_wheelset_maxima.png"
-    fig.savefig(p2, dpi=120)
-    plt.close(fig)
+    p2 = _save(fig, out_dir / "per_wheelset_maxima.png")
     return [p1, p2]
