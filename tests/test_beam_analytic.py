@@ -5,11 +5,10 @@ import math
 import numpy as np
 import pytest
 
-from rom import ModalReductor, modal_analysis
+from rom import modal_analysis
 from ttb_env.bridge import build_bridge
 from ttb_env.scenario import load
 from ttb_env.simulation import compile_bridge
-from ttb_env.solver import FullOrderStructure
 from ttb_env.solver.bridge_only import simulate_bridge
 
 

@@ -27,7 +27,7 @@ def test_reduced_matches_full_order_for_40MN_impact(shape):
 
 
 def _opensees():
-    ops = pytest.importorskip("openseespy.opensees", reason="OpenSeesPy is in the dev extra")
+    pytest.importorskip("openseespy.opensees", reason="OpenSeesPy is in the dev extra")
     import opensees_bridge
     return opensees_bridge
 

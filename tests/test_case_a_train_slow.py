@@ -3,7 +3,6 @@
 Full size: the 8-coach train at 150 km/h over the whole bridge. CI runs them once with
 ``TTB_SLOW_REDUCED=1``: the first 2 coaches only.
 """
-import numpy as np
 import pytest
 
 from conftest import SLOW_REDUCED

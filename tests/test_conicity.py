@@ -16,7 +16,7 @@ def test_annex_e_cases_within_annex_f_tolerance(case):
     ben = np.loadtxt(reference_data("en15302", f"ben_E{case}.dat"))
     lo, hi = GRIDS[case]
     y = np.linspace(lo, hi, dr.size)
-    amp, ref, upper, lower = ben[:, 0], ben[:, 1], ben[:, 2], ben[:, 3]
+    amp, upper, lower = ben[:, 0], ben[:, 2], ben[:, 3]
     g, centre = equivalent_conicity(y * 1e-3, dr * 1e-3, amp * 1e-3, return_centre=True)
     fits = ~np.isnan(g)
     # the Annex F band at every amplitude that has a result

@@ -99,6 +99,9 @@ def test_hertz_sphere_on_plane_and_ellipse_orientation():
     assert a == pytest.approx((3 * N * R / (4 * Es)) ** (1 / 3), rel=1e-10) and b == pytest.approx(a)
     delta = (N / h.C_H) ** (2 / 3)
     assert delta == pytest.approx(a**2 / R, rel=1e-10)
+    from ttb_env.contact.hertz import max_pressure
+    assert max_pressure(N, a, b) == pytest.approx((6 * N * Es**2 / (math.pi**3 * R**2)) ** (1 / 3),
+                                                  rel=1e-10)
     # the longer semi-axis lies along the smaller curvature: a 0.46 m wheel on a R300
     # crown (A < B) has its long axis a in the rolling direction
     h2 = hertz(1 / (2 * 0.46), 1 / (2 * 0.3), Es)

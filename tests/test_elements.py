@@ -81,3 +81,17 @@ def test_point_matrix_cantilever_tip_under_end_torque_and_offset():
 def test_orientation_parallel_to_axis_is_rejected():
     with pytest.raises(ValueError, match="parallel"):
         local_axes(np.zeros(3), np.array([0, 0, 5.0]), (0, 0, 1))
+
+
+def test_nodal_added_mass_enters_the_mass_matrix():
+    fb = FrameBuilder()
+    sec = BeamSection(E=3e10, G=1.25e10, A=1.0, Iy=0.1, Iz=0.2, J=0.05, rho=2500)
+    ids = fb.add_line("deck", (0, 0, 0), (10, 0, 0), 4, sec, (0, 0, 1))
+    fb.fix(ids[0], range(6))
+    fb.add_mass(ids[-1], [500.0, 500.0, 500.0, 0.0, 0.0, 0.0])
+    fe = fb.assemble(lumped_mass=True)
+    r = fe.influence_vector(2)
+    # lumped: the beam mass less the fixed node's half element, plus the 500 kg
+    assert r @ (fe.M @ r) == pytest.approx(2500 * 10 - 2500 * 2.5 / 2 + 500.0, rel=1e-12)
+    with pytest.raises(ValueError, match="6 entries"):
+        fb.add_mass(ids[-1], [1.0, 2.0])

@@ -8,7 +8,7 @@ from conftest import BRIDGE_ONLY
 
 from ttb_env.bridge import BeamSection, FrameBuilder, build_bridge
 from ttb_env.events import (gradient_strain, interpolated_support_profile, member_strains,
-                            pier_top_rise, rail_profiles, static_solution, thermal_load_vector)
+                            pier_top_rise, static_solution, thermal_load_vector)
 from ttb_env.scenario import load
 from ttb_env.simulation import compile_bridge, run_bridge
 

@@ -212,7 +212,8 @@ def plot_train(res, summary: dict, out_dir: Path, title: str = "") -> list[Path]
         ax.grid(alpha=0.3)
     axes[0].legend()
     axes[-1].set_xlabel("position of the wheelset on the bridge [m]")
-    fig.suptitle(f"{title}: wheelset {w + 1} (critical), {summary['solver']} order")
+    fig.suptitle(f"{title}: wheelset {w + 1} (critical), {summary['solver']} order\n"
+                 f"raw signals; the summary's maxima use filter = '{t['filter']}'")
     p1 = _save(fig, out_dir / "critical_wheelset.png")
     per = t["per_wheelset"]
     fig, ax = plt.subplots(2, 1, figsize=(9, 5), sharex=True)

@@ -289,10 +289,6 @@ class Scenario:
     solver: SolverSpec = spec(factory=SolverSpec)
     sensors: list[SensorSpec] = spec(factory=list, doc="array of tables [[sensors]]")
 
-    def to_dict(self) -> dict:
-        return dataclasses.asdict(self)
-
-
 # ---------------------------------------------------------------------- validation
 def _type_name(tp) -> str:
     return getattr(tp, "__name__", str(tp))

@@ -236,10 +236,6 @@ class FrameModel:
     def n_dof(self) -> int:
         return int(self.free.size)
 
-    def free_index(self, node: int, dof: int) -> int:
-        """Free-dof index of ``(node, dof)``, or -1 if that dof is fixed."""
-        return int(self.global_to_free[6 * node + dof])
-
     def line_length(self, line: str) -> float:
         return float(sum(self._len[e] for e in self._line(line)))
 
@@ -303,12 +299,6 @@ class FrameModel:
 
     def element_axes(self, e: int) -> np.ndarray:
         return self._rot[e]
-
-    def total_mass(self) -> float:
-        """Translational mass (kg) seen by a rigid x-translation of the free dofs
-        (members plus nodal masses; fixed dofs do not count)."""
-        r = self.influence_vector(0)
-        return float(r @ (self.M @ r))
 
     def influence_vector(self, direction: int) -> np.ndarray:
         """Free-dof vector of a unit rigid translation in global direction 0, 1 or 2."""

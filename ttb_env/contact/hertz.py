@@ -16,7 +16,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
 from scipy.optimize import brentq
 from scipy.special import ellipe, ellipk
 
@@ -77,5 +76,3 @@ def max_pressure(N: float, a: float, b: float) -> float:
     """Peak Hertz pressure ``3 N / (2 pi a b)`` (Pa)."""
     return 3.0 * N / (2.0 * math.pi * a * b)
 
-
-hertz_vec = np.vectorize(lambda A, B, E: hertz(A, B, E), otypes=[object])

@@ -53,11 +53,6 @@ class Profile:
             raise ValueError(f"profile {self.name!r}: s must increase strictly and values be "
                              "finite (a profile must be a function of the lateral coordinate)")
 
-    def resample(self, ds: float = 2e-5) -> "Profile":
-        s = np.arange(self.s[0], self.s[-1], ds)
-        return Profile(self.kind, s, np.interp(s, self.s, self.value), self.name)
-
-
 # --------------------------------------------------------------------------- S1002
 def s1002_z_mm(y_mm: np.ndarray) -> np.ndarray:
     """S1002 height (mm, positive downward = larger radius) at ``y`` mm from the tape

@@ -7,7 +7,7 @@ bogie, between bogie and car body.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, fields, replace
+from dataclasses import dataclass, field, replace
 
 
 @dataclass(frozen=True)
@@ -55,10 +55,6 @@ class CoachParams:
     def static_wheel_load(self, g: float = 9.81) -> float:
         """Q0 (N): the coach's weight shared by its 8 wheels (centred car body)."""
         return self.mass * g / 8.0
-
-    def as_dict(self) -> dict:
-        return {f.name: getattr(self, f.name) for f in fields(self)}
-
 
 _CASE_A_ASSUMED = ("length", "half_bogie_distance", "wheel_radius", "half_contact_base",
                    "primary_half_span", "secondary_half_span", "h_c", "h_b", "h_s", "k_p[x]",
