@@ -30,13 +30,16 @@ MISTAKES = [
     ("bridge.pier.nu=0.7", ["bridge.pier.nu", "0.7", "<= 0.5"]),
     ("train.enabled=1", ["train.enabled", "true or false"]),
     ("bridge.deck.A_m2=0.0", ["bridge.deck.A_m2", "0.0", "> 0"]),
+    ("track.components=[]", ["track.components", "'vertical'"]),
+    ("track.components=['twist']", ["track.components[0]", "'twist'", "'gauge'"]),
+    ("event.type='moving_force'", ["event.type", "moving_force", "train"]),
 ]
 
 
 @pytest.mark.parametrize("override,words", MISTAKES, ids=[m[0] for m in MISTAKES])
 def test_bad_input_names_key_value_and_range(override, words, tmp_path, capsys):
     with pytest.raises(ScenarioError) as exc:
-        load("sea-bridge-ship-impact", [*BRIDGE_ONLY, override])
+        load("sea-bridge-ship-impact", [override])
     msg = str(exc.value)
     for w in words:
         assert w in msg, (w, msg)

@@ -403,6 +403,12 @@ def _check_consistency(s: Scenario) -> None:
         if e.trigger == "time" and bounded and e.start_time_s >= s.solver.duration_s:
             raise ScenarioError(f"event.start_time_s = {e.start_time_s}: must be before the end of "
                                 f"the run, solver.duration_s = {s.solver.duration_s}")
+    if s.train.enabled and s.track.irregularity != "none" and not s.track.components:
+        raise ScenarioError("track.components = []: give at least one of 'vertical', "
+                            "'alignment', 'cross_level', 'gauge', or set track.irregularity = 'none'")
+    if s.train.enabled and s.event.type == "moving_force":
+        raise ScenarioError("event.type = 'moving_force': a bridge-only load; with a train use "
+                            "'none', 'barge', 'bulb', 'csv' or 'thermal'")
     if s.train.enabled and s.solver.dt_s > 0.002:
         raise ScenarioError(f"solver.dt_s = {s.solver.dt_s}: coupled train runs need <= 0.002 s "
                             "(the wheel-rail contact is stiff)")

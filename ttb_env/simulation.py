@@ -205,9 +205,6 @@ def compile_train(s: Scenario, solver: str | None = None):
     from .vehicle import build_train
 
     cb = compile_bridge(s, solver)
-    if not s.track.components:
-        raise ScenarioError("track.components = []: give at least one component or set "
-                            "track.irregularity = 'none'")
     train = build_train(s.train.consist, s.train.n_coaches or None)
     radii = {c.params.wheel_radius for c in train.coaches}
     if len(radii) != 1:
