@@ -23,8 +23,10 @@ def _model(vehicles_or_train, table, kind="full", dt=1e-3, extra=()):
     return s, cb, compile_model(train, table, cb.structure, cb.sensors, dt, rail_offsets=RAILS)
 
 
-def test_standing_train_keeps_static_wheel_loads():
-    _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"))
+@pytest.mark.parametrize("profile", ["new", "worn"])
+def test_standing_train_keeps_static_wheel_loads(profile):
+    # "worn" touches with two patches already when centred: both must share Q0
+    _, _, m = _model(build_train("case-a-double-deck", 1), named_table(profile))
     st = initial_state(m, 0.0, -200.0)           # on rigid approach track
     for _ in range(50):
         out = step(m, st)

@@ -223,9 +223,21 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
 
 
 def static_approach(table, Q0: np.ndarray) -> np.ndarray:
-    """Vertical approach (m) that makes the centred wheelset carry ``Q0`` per wheel."""
+    """Vertical approach (m) at which the centred wheelset's wheel carries ``Q0`` (N) in
+    total over all its patches (a second patch may touch already at y = 0)."""
+    from scipy.optimize import brentq
+
     i0 = int(np.argmin(np.abs(table.y)))
-    d = table.delta[i0, 0, 0]
-    C_H = table.C_H[i0, 0, 0]
-    N0 = np.asarray(Q0, float) / math.cos(d)
-    return (N0 / C_H) ** (2.0 / 3.0) / math.cos(d)
+    patches = [(table.gap[i0, 0, p], table.delta[i0, 0, p], table.C_H[i0, 0, p])
+               for p in range(2) if np.isfinite(table.delta[i0, 0, p])]
+
+    def load(a: float) -> float:
+        return sum(C * max((a - g) * math.cos(d), 0.0) ** 1.5 * math.cos(d) for g, d, C in patches)
+
+    out = []
+    for q in np.atleast_1d(np.asarray(Q0, float)):
+        hi = 1e-4
+        while load(hi) < q:
+            hi *= 2.0
+        out.append(brentq(lambda a: load(a) - q, 0.0, hi, xtol=1e-16, rtol=1e-14))
+    return np.array(out)
