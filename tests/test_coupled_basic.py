@@ -110,3 +110,25 @@ def test_free_conical_wheelset_follows_klingel():
     # solver reproduces the kinematic wavelength to 0.2 %
     assert measured == pytest.approx(lam, rel=0.02)
     assert measured == pytest.approx(lam * math.sqrt(1 + table.r0 * roll), rel=2e-3)
+
+
+def test_fastsim_option_matches_linear_creep_at_small_creepage():
+    # a free wheelset released 1 mm off centre at low speed: creepages ~1e-4, where FASTSIM
+    # converges to Kalker's linear theory (and SHE is linear to 1e-4)
+    table = contact_table(cone_wheel(0.02), rail_60e1(1 / 40), y_max=0.006, dy=2e-5)
+    out = {}
+    for fast in (False, True):
+        s = load("simply-supported-beam", ["event.type='none'"])
+        cb = compile_bridge(s)
+        from dataclasses import replace
+        m = compile_model(train_of([free_wheelset()]), table, cb.structure, cb.sensors, 2e-3,
+                          rail_offsets=RAILS)
+        m = replace(m, fastsim=fast)
+        st = initial_state(m, 3.0, -400.0)
+        st.q[0, 0] = 1e-3
+        out[fast] = simulate(m, st, 400).wheelset_lateral[:, 0]
+    # FASTSIM on its 20 x 20 grid differs from linear theory by ~0.3 % (second order);
+    # measured against the motion itself, not the initial offset (0.07 % here)
+    motion = np.ptp(out[False])
+    assert motion > 1e-4
+    assert np.abs(out[True] - out[False]).max() < 0.02 * motion
