@@ -67,13 +67,13 @@ def _she(Fx, Fy, muN):
 
 @njit(cache=True)
 def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
-                      y_side, y_c, z_rel, phi_rel, yd_rel, zd_rel, phid_rel, psi_rel, psid,
+                      y_side, z_rel, phi_rel, yd_rel, zd_rel, phid_rel, psi_rel, psid,
                       betad, V, G, mu, v_min, use_fastsim, n_fastsim, c_n,
                       gen, wheel, rail, status):
     """Fill ``gen`` (n, 5), ``wheel`` (n, 2, 4), ``rail`` (n, 2, 2), ``status`` (n,).
 
     ``y_side`` (n, 2): wheelset lateral displacement relative to each rail (m);
-    ``y_c``: relative to the track centre; ``z_rel``, ``phi_rel``: vertical and roll
+    ``z_rel``, ``phi_rel``: vertical and roll
     relative to the track; ``*d_rel`` their rates; ``psi_rel`` yaw relative to the
     track direction; ``psid``, ``betad``: yaw and spin rates; ``a0`` (n,): static
     vertical approach; ``V`` speed (m/s).
@@ -83,20 +83,10 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
     i00 = int(round(-y_start / dy))
     z00 = z0[i00]
     phi00 = phi0[i00]
-    for i in range(y_c.shape[0]):
+    for i in range(y_side.shape[0]):
         for q in range(5):
             gen[i, q] = 0.0
         status[i] = 0
-        fc = (y_c[i] - y_start) / dy
-        kc = int(math.floor(fc))
-        if kc < 0 or kc >= n_y - 1:
-            status[i] = 1
-            for s in range(2):
-                for q in range(4):
-                    wheel[i, s, q] = 0.0
-                rail[i, s, 0] = 0.0
-                rail[i, s, 1] = 0.0
-            continue
         for s in range(2):
             sgn = 1.0 if s == 0 else -1.0
             fs = (y_side[i, s] - y_start) / dy

@@ -57,6 +57,7 @@ class ImpactSetup:
     trigger: str                  # "time" | "train_over_pier"
     pier_x: float
     start_time_s: float
+    sensor_residual: np.ndarray | None = None   # (3 n_sensors,) sensors' share of it
 
 
 @dataclass(frozen=True)
@@ -139,10 +140,9 @@ def _kernel(model: TrainBridgeModel, qw, vw, rail, V):
     rl = np.zeros((n, 2, 2))
     status = np.zeros(n, np.int64)
     y_side = np.column_stack([qw[:, 0] - rail["yL"], qw[:, 0] - rail["yR"]])
-    yt = 0.5 * (rail["yL"] + rail["yR"])
     t = model.table
     wheel_rail_forces(model.tab, t.z0, t.phi0, float(t.y[0]), float(t.y[1] - t.y[0]), t.r0,
-                      model.a0, y_side, qw[:, 0] - yt, qw[:, 1] - rail["zt"],
+                      model.a0, y_side, qw[:, 1] - rail["zt"],
                       qw[:, 2] - rail["phit"], vw[:, 0] - rail["ydt"], vw[:, 1] - rail["zdt"],
                       vw[:, 2] - rail["phidt"], qw[:, 4] - rail["psit"], vw[:, 4].copy(),
                       vw[:, 3].copy(), float(V), t.materials.G, model.mu, model.v_min,
@@ -269,6 +269,12 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     GAMMA, BETA = model.gamma, model.beta
     c0 = 1.0 / (BETA * dt**2)
     q, v, a = st.q, st.v, st.a
+
+    def rates(q1):
+        """Newmark acceleration and velocity at t + dt for displacement q1."""
+        a1 = c0 * (q1 - q - dt * v) - (0.5 / BETA - 1.0) * a
+        return a1, v + dt * ((1.0 - GAMMA) * a + GAMMA * a1)
+
     q1 = q + dt * v + 0.5 * dt**2 * a
     rail_force = st.rail_force.copy()
     integ = model.bridge_integrator
@@ -296,8 +302,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         rail = dict(yL=yL, yR=yR, zt=0.5 * (zL + zR), phit=(zL - zR) / (2 * model.e0),
                     ydt=0.5 * (yLd + yRd), zdt=0.5 * (zLd + zRd),
                     phidt=(zLd - zRd) / (2 * model.e0), psit=psi)
-        a1 = c0 * (q1 - q - dt * v) - (0.5 / BETA - 1.0) * a
-        v1 = v + dt * ((1.0 - GAMMA) * a + GAMMA * a1)
+        a1, v1 = rates(q1)
         qw, vw = _ws_kinematics(model, q1, v1)
         gen, wheel, rl, status = _kernel(model, qw, vw, rail, V1)
         if status.any():
@@ -326,8 +331,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         if dF < model.tol * model.Q0.max():
             break
     # commit
-    a1 = c0 * (q1 - q - dt * v) - (0.5 / BETA - 1.0) * a
-    v1 = v + dt * ((1.0 - GAMMA) * a + GAMMA * a1)
+    a1, v1 = rates(q1)
     st.q, st.v, st.a = q1, v1, a1
     st.bridge.u, st.bridge.v, st.bridge.a = ub, vb, ab
     st.bridge.t = t1
@@ -346,8 +350,8 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     cb = np.stack([acc[:, None, 0] + acc[:, None, 4] * xs,        # lateral: y'' + x psi''
                    acc[:, None, 1] - acc[:, None, 3] * xs], axis=-1)   # vertical: z'' - x theta''
     sens_d = model.sensor_obs @ ub
-    if imp is not None and imp.residual is not None and model.sensors.S.shape[0]:
-        sens_d = sens_d + np.asarray(model.sensors.S @ imp.residual[:, 0]).ravel() * amp
+    if imp is not None and imp.sensor_residual is not None:
+        sens_d = sens_d + imp.sensor_residual * amp
     return {"wheel": wheel, "carbody_acc": cb, "sensor_disp": sens_d,
             "sensor_acc": model.sensor_obs @ ab, "impact_N": amp, "iterations": it,
             "x": x, "wheelset_lateral": qw[:, 0] - 0.5 * (yL + yR)}
@@ -448,6 +452,8 @@ def compile_model(train: Train, table: ContactTable, structure: StructureOperato
         r = irregularity.rails()
         rails = {"x": irregularity.x_m, **r}
     sampler = DeckSampler(structure.fe)
+    if impact is not None and impact.residual is not None and sensors.S.shape[0]:
+        impact = replace(impact, sensor_residual=np.asarray(sensors.S @ impact.residual[:, 0]).ravel())
     model = TrainBridgeModel(
         train=train, M=M, K=K, C=C, bump_rows=bump, bump_par=bump_par, table=table,
         tab=pack_table(table), Q0=Q0, a0=a0, gen0=np.zeros((n_ws, 5)),
