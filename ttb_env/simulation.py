@@ -17,7 +17,8 @@ from .bridge.model import FrameModel
 from .events.impact import ImpactForce, default_impact, impact_pattern, read_impact_csv
 from .events.thermal import member_strains, rail_profiles, static_solution, thermal_load_vector
 from .scenario import Scenario, ScenarioError
-from .solver.bridge_only import BridgeLoads, BridgeResult, SensorSet, simulate_bridge
+from .solver.bridge_only import (BridgeLoads, BridgeResult, SensorSet, sensor_peaks,
+                                 simulate_bridge)
 from .solver.structure import FullOrderStructure, StructureOperator
 
 
@@ -269,10 +270,7 @@ def run_train(s: Scenario, solver: str | None = None, progress: bool = False) ->
     sf = s.safety
     limits = Limits(sf.derailment_limit, sf.unloading_limit, sf.axle_force_alpha,
                     sf.carbody_vertical_limit_m_s2, sf.carbody_lateral_limit_m_s2, sf.sperling_limit)
-    bridge_peaks = {}
-    for i, name in enumerate(res.sensor_names):
-        bridge_peaks[name] = {"peak_disp_m": dict(zip("xyz", map(float, np.abs(res.sensor_disp[:, i]).max(0)))),
-                              "peak_acc_m_s2": dict(zip("xyz", map(float, np.abs(res.sensor_acc[:, i]).max(0))))}
+    bridge_peaks = sensor_peaks(res.sensor_names, res.sensor_disp, res.sensor_acc)
     summary = {"scenario": s.name, "solver": cb.structure.kind, "structure": cb.structure.describe(),
                "event": _event_info(s, cb.impact), "build_time_s": t_build,
                "simulated_time_s": float(res.time_s[-1]), "wall_time_s": time.perf_counter() - t0,

@@ -69,14 +69,19 @@ class BridgeResult:
         return {"disp": self.disp[:, i], "vel": self.vel[:, i], "acc": self.acc[:, i]}
 
     def peaks(self) -> dict:
-        """``{name: {"peak_disp_m": {x,y,z}, "peak_acc_m_s2": {x,y,z}}}`` (absolute maxima)."""
-        out = {}
-        for i, name in enumerate(self.sensor_names):
-            pd = np.abs(self.disp[:, i]).max(axis=0)
-            pa = np.abs(self.acc[:, i]).max(axis=0)
-            out[name] = {"peak_disp_m": dict(zip("xyz", map(float, pd))),
-                         "peak_acc_m_s2": dict(zip("xyz", map(float, pa)))}
-        return out
+        return sensor_peaks(self.sensor_names, self.disp, self.acc)
+
+
+def sensor_peaks(names, disp: np.ndarray, acc: np.ndarray) -> dict:
+    """``{name: {"peak_disp_m": {x,y,z}, "peak_acc_m_s2": {x,y,z}}}``: absolute maxima of
+    ``(n_t, n_sensors, 3)`` histories."""
+    out = {}
+    for i, name in enumerate(names):
+        pd = np.abs(disp[:, i]).max(axis=0)
+        pa = np.abs(acc[:, i]).max(axis=0)
+        out[name] = {"peak_disp_m": dict(zip("xyz", map(float, pd))),
+                     "peak_acc_m_s2": dict(zip("xyz", map(float, pa)))}
+    return out
 
 
 def simulate_bridge(op: StructureOperator, loads: BridgeLoads, sensors: SensorSet, dt: float,
