@@ -95,3 +95,31 @@ def test_nodal_added_mass_enters_the_mass_matrix():
     assert r @ (fe.M @ r) == pytest.approx(2500 * 10 - 2500 * 2.5 / 2 + 500.0, rel=1e-12)
     with pytest.raises(ValueError, match="6 entries"):
         fb.add_mass(ids[-1], [1.0, 2.0])
+
+
+def test_deck_sampler_matches_point_matrix_and_its_exact_slope():
+    # the vectorised sampler (moving wheels) against the scalar point matrix (sensors),
+    # and its analytic x-derivative against central differences of the cubic shapes
+    from ttb_env.bridge.builders import DECK
+    from ttb_env.bridge.sampler import DeckSampler
+    from ttb_env.scenario import load
+    from ttb_env.simulation import compile_bridge
+
+    fe = compile_bridge(load("sea-bridge-ship-impact")).fe
+    smp = DeckSampler(fe)
+    rng = np.random.default_rng(3)
+    x = rng.uniform(0.5, smp.x_end - 0.5, 20)
+    offs = np.tile([0.0, 0.7175, 1.2], (20, 1))
+    coef, dcoef, idx = smp.sample(x, offs, slope=True)
+    u = rng.standard_normal(fe.n_dof)
+    got = np.einsum("kcj,kj->kc", coef, u[idx])
+    want = np.array([(fe.point_matrix(DECK, xi, o) @ u)[:3] for xi, o in zip(x, offs)])
+    np.testing.assert_allclose(got, want, rtol=1e-12, atol=1e-12 * np.abs(want).max())
+    h = 1e-4                     # inside one element for every point but a node's width
+    cp, ip = smp.sample(x + h, offs)
+    cm, im = smp.sample(x - h, offs)
+    same = (ip == idx).all(axis=1) & (im == idx).all(axis=1)
+    assert same.sum() >= 15
+    fd = (cp - cm) / (2 * h)
+    # cubic shapes: the central difference is exact but for h^2/6 N''' ~ 1e-9 relative
+    np.testing.assert_allclose(dcoef[same], fd[same], rtol=0, atol=1e-7 * np.abs(dcoef).max())

@@ -142,6 +142,48 @@ _TRAINS = ("case-a-double-deck", "manchester-benchmark", "metro-b-case-d", "high
 
 
 @dataclass(frozen=True)
+class RailSupportSpec:
+    """How the rail heads follow the deck (see ``ttb_env.track.rail_support``)."""
+
+    model: str = spec("rigid", choices=("rigid", "elastic"),
+                      doc="rigid: rail heads on the deck plus irregularity; elastic: a "
+                          "co-moving rail mass on the fastening under every wheel")
+    rail_mass_kg_m: float = spec(60.64, lo=0, lo_open=True, hi=200.0, unit="kg/m",
+                                 doc="rail mass (Zhai: CHN60)")
+    rail_EI_vertical_MNm2: float = spec(6.624, lo=0, lo_open=True, hi=100.0, unit="MN m2",
+                                        doc="rail bending stiffness, vertical plane (Zhai)")
+    rail_EI_lateral_MNm2: float = spec(1.079, lo=0, lo_open=True, hi=100.0, unit="MN m2",
+                                       doc="rail bending stiffness, lateral plane "
+                                           "(ASSUMED: CHN60 section)")
+    pad_vertical_stiffness_MN_m: float = spec(65.0, lo=0, lo_open=True, hi=1e4, unit="MN/m",
+                                              doc="vertical stiffness per fastener (Zhai)")
+    pad_vertical_damping_kNs_m: float = spec(75.0, lo=0.0, hi=1e4, unit="kN s/m",
+                                             doc="vertical damping per fastener (Zhai)")
+    pad_lateral_stiffness_MN_m: float = spec(30.0, lo=0, lo_open=True, hi=1e4, unit="MN/m",
+                                             doc="lateral stiffness per fastener (ASSUMED; "
+                                                 "physics.md: 10-50 MN/m)")
+    pad_lateral_damping_kNs_m: float = spec(60.0, lo=0.0, hi=1e4, unit="kN s/m",
+                                            doc="lateral damping per fastener (ASSUMED)")
+    fastener_spacing_m: float = spec(0.6, lo=0.1, hi=2.0, unit="m", doc="fastener spacing")
+
+    def build(self):
+        """The equivalent :class:`~ttb_env.track.rail_support.RailSupport`, or ``None``
+        for rigid rails."""
+        if self.model == "rigid":
+            return None
+        from .track.rail_support import RailSupport
+        return RailSupport.from_fastening(
+            rail_mass_kg_m=self.rail_mass_kg_m,
+            rail_EI_lateral_Nm2=self.rail_EI_lateral_MNm2 * 1e6,
+            rail_EI_vertical_Nm2=self.rail_EI_vertical_MNm2 * 1e6,
+            pad_lateral_N_m=self.pad_lateral_stiffness_MN_m * 1e6,
+            pad_vertical_N_m=self.pad_vertical_stiffness_MN_m * 1e6,
+            pad_lateral_Ns_m=self.pad_lateral_damping_kNs_m * 1e3,
+            pad_vertical_Ns_m=self.pad_vertical_damping_kNs_m * 1e3,
+            spacing_m=self.fastener_spacing_m)
+
+
+@dataclass(frozen=True)
 class TrackSpec:
     rail_height_m: float = spec(0.0, lo=0.0, hi=20.0, unit="m",
                                 doc="rail level above the deck axis (rigid offset)")
@@ -165,6 +207,7 @@ class TrackSpec:
                                  choices=("vertical", "alignment", "cross_level", "gauge"),
                                  doc="irregularity components applied (gauge: approximate, "
                                      "see docs/verification.md)")
+    support: RailSupportSpec = spec(factory=RailSupportSpec, doc="rail support under the wheels")
 
 
 @dataclass(frozen=True)

@@ -244,7 +244,8 @@ def compile_train(s: Scenario, solver: str | None = None):
                           rail_offsets=offs, irregularity=irr, impact=impact,
                           mu=s.contact.friction, fastsim=s.contact.creep == "fastsim",
                           tol=s.solver.coupling_tol,
-                          contact_damping=s.contact.normal_damping_Ns_m)
+                          contact_damping=s.contact.normal_damping_Ns_m,
+                          rail_support=s.track.support.build())
     n_steps = int(math.ceil(t_run / s.solver.dt_s - 1e-9))
     return cb, model, initial_state(model, V, x0), n_steps
 
@@ -253,6 +254,18 @@ def compile_train(s: Scenario, solver: str | None = None):
 class TrainRun:
     result: object
     summary: dict
+
+
+def _support_info(sup) -> dict:
+    """The rail support of a run, with its equivalent parameters per wheel."""
+    if sup is None:
+        return {"model": "rigid"}
+    return {"model": "elastic",
+            **{f"{k}_{d}": float(v[i]) for k, v in (("mass_kg", sup.mass_kg),
+                                                      ("stiffness_N_m", sup.stiffness_N_m),
+                                                      ("damping_Ns_m", sup.damping_Ns_m),
+                                                      ("frequency_hz", sup.frequencies_hz()))
+               for i, d in enumerate(("lateral", "vertical"))}}
 
 
 def run_train(s: Scenario, solver: str | None = None, progress: bool = False) -> TrainRun:
@@ -277,8 +290,11 @@ def run_train(s: Scenario, solver: str | None = None, progress: bool = False) ->
                "bridge": {"sensors": bridge_peaks},
                "train": {"consist": s.train.consist, "n_coaches": model.n_coaches,
                          "speed_kmh": s.train.speed_kmh, "contact_profile": s.contact.profile,
+                         "rail_support": _support_info(model.support),
                          "coupling": {"max_iterations": res.max_iterations,
                                       "max_force_residual_N": res.max_force_residual_N,
+                                      "unconverged_steps": res.unconverged_steps,
+                                      "tangent_updates": res.tangent_updates,
                                       "tolerance_N": model.tol * float(model.Q0.max())},
                          **train_summary(res, limits, sf.filter)}}
     summary["train"]["derailment"] = res.derailment

@@ -35,24 +35,49 @@ class DeckSampler:
     def on_deck(self, x: np.ndarray) -> np.ndarray:
         return (x >= self.x0[0]) & (x <= self.x_end)
 
-    def sample(self, x: np.ndarray, offsets: np.ndarray):
-        """``(coef, idx)`` for points at ``x`` (k,) clipped to the deck, offsets (k, 3)."""
+    def sample(self, x: np.ndarray, offsets: np.ndarray, slope: bool = False):
+        """``(coef, idx)`` for points at ``x`` (k,) clipped to the deck, offsets (k, 3);
+        with ``slope`` also the x-derivative of ``coef`` (exact, from the shape
+        functions): ``(coef, dcoef, idx)``."""
         x = np.clip(np.asarray(x, float), self.x0[0], self.x_end)
         e = np.clip(np.searchsorted(self.x0, x, side="right") - 1, 0, self.x0.size - 1)
         L = self.L[e]
         s = np.clip((x - self.x0[e]) / L, 0.0, 1.0)
-        k = x.size
-        n1, n2 = 1 - 3 * s**2 + 2 * s**3, L * (s - 2 * s**2 + s**3)
-        n3, n4 = 3 * s**2 - 2 * s**3, L * (-s**2 + s**3)
-        d1, d2 = (-6 * s + 6 * s**2) / L, 1 - 4 * s + 3 * s**2
-        d3, d4 = (6 * s - 6 * s**2) / L, -2 * s + 3 * s**2
+        N = self._shape(s, L, 0)
+        out = [self._global(N, e, offsets)]
+        if slope:
+            out.append(self._global(self._shape(s, L, 1), e, offsets))
+        return (*out, self.idx[e])
+
+    @staticmethod
+    def _shape(s: np.ndarray, L: np.ndarray, order: int) -> np.ndarray:
+        """(k, 6, 12) local beam interpolation (u, theta from the 12 element dofs) at
+        s = x/L, or its x-derivative (``order = 1``)."""
+        k = s.size
+        if order == 0:
+            a1, a2 = 1 - s, s
+            n1, n2 = 1 - 3 * s**2 + 2 * s**3, L * (s - 2 * s**2 + s**3)
+            n3, n4 = 3 * s**2 - 2 * s**3, L * (-s**2 + s**3)
+            d1, d2 = (-6 * s + 6 * s**2) / L, 1 - 4 * s + 3 * s**2
+            d3, d4 = (6 * s - 6 * s**2) / L, -2 * s + 3 * s**2
+        else:
+            a1, a2 = -1 / L, 1 / L
+            n1, n2 = (-6 * s + 6 * s**2) / L, 1 - 4 * s + 3 * s**2
+            n3, n4 = (6 * s - 6 * s**2) / L, -2 * s + 3 * s**2
+            d1, d2 = (-6 + 12 * s) / L**2, (-4 + 6 * s) / L
+            d3, d4 = (6 - 12 * s) / L**2, (-2 + 6 * s) / L
         N = np.zeros((k, 6, 12))
-        N[:, 0, 0], N[:, 0, 6] = 1 - s, s
-        N[:, 3, 3], N[:, 3, 9] = 1 - s, s
+        N[:, 0, 0], N[:, 0, 6] = a1, a2
+        N[:, 3, 3], N[:, 3, 9] = a1, a2
         N[:, 1, 1], N[:, 1, 5], N[:, 1, 7], N[:, 1, 11] = n1, n2, n3, n4
         N[:, 5, 1], N[:, 5, 5], N[:, 5, 7], N[:, 5, 11] = d1, d2, d3, d4
         N[:, 2, 2], N[:, 2, 4], N[:, 2, 8], N[:, 2, 10] = n1, -n2, n3, -n4
         N[:, 4, 2], N[:, 4, 4], N[:, 4, 8], N[:, 4, 10] = -d1, d2, -d3, d4
+        return N
+
+    def _global(self, N: np.ndarray, e: np.ndarray, offsets: np.ndarray) -> np.ndarray:
+        """(k, 3, 12) global translation of the offset points from local interpolation N."""
+        k = N.shape[0]
         local = N @ self.T[e]                                         # (k, 6, 12)
         Rt = np.transpose(self.R[e], (0, 2, 1))
         trans = Rt @ local[:, :3]                                     # global u
@@ -63,5 +88,4 @@ class DeckSampler:
         off[:, 1, 0], off[:, 1, 2] = r[:, 2], -r[:, 0]
         off[:, 2, 0], off[:, 2, 1] = -r[:, 1], r[:, 0]
         coef = trans - off @ rot                                      # u + theta x r
-        coef = coef * self.mask[e][:, None, :]
-        return coef, self.idx[e]
+        return coef * self.mask[e][:, None, :]

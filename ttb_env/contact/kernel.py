@@ -66,30 +66,37 @@ def _she(Fx, Fy, muN):
 
 
 @njit(cache=True)
-def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
-                      y_side, z_rel, phi_rel, yd_rel, zd_rel, phid_rel, psi_rel, psid,
-                      betad, V, G, mu, v_min, use_fastsim, n_fastsim, c_n,
+def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi,
+                      V, G, mu, v_min, use_fastsim, n_fastsim, c_n,
                       gen, wheel, rail, status):
     """Fill ``gen`` (n, 5), ``wheel`` (n, 2, 4), ``rail`` (n, 2, 2), ``status`` (n,).
 
-    ``y_side`` (n, 2): wheelset lateral displacement relative to each rail (m);
-    ``z_rel``, ``phi_rel``: vertical and roll
-    relative to the track; ``*d_rel`` their rates; ``psi_rel`` yaw relative to the
-    track direction; ``psid``, ``betad``: yaw and spin rates; ``a0`` (n,): static
-    vertical approach; ``V`` speed (m/s).
+    ``qw``, ``vw`` (n, 5): wheelset dofs ``(y, z, roll, spin, yaw)`` and rates; ``d``,
+    ``dv`` (n, 2 sides left/right, 2: lateral, vertical): rail-head displacement and
+    rate; ``psi`` (n,): track yaw; ``a0`` (n,): static vertical approach; ``e0``: half
+    the contact-point distance (rail roll = height difference / 2 e0); ``V`` speed (m/s).
     """
     n_y = z0.shape[0]
     buf = np.zeros(N_FIELDS)
     i00 = int(round(-y_start / dy))
     z00 = z0[i00]
     phi00 = phi0[i00]
-    for i in range(y_side.shape[0]):
+    for i in range(qw.shape[0]):
         for q in range(5):
             gen[i, q] = 0.0
         status[i] = 0
+        # wheelset motion relative to the track (rail heads' mean and roll)
+        z_rel = qw[i, 1] - 0.5 * (d[i, 0, 1] + d[i, 1, 1])
+        phi_rel = qw[i, 2] - (d[i, 0, 1] - d[i, 1, 1]) / (2.0 * e0)
+        yd_rel = vw[i, 0] - 0.5 * (dv[i, 0, 0] + dv[i, 1, 0])
+        zd_rel = vw[i, 1] - 0.5 * (dv[i, 0, 1] + dv[i, 1, 1])
+        phid_rel = vw[i, 2] - (dv[i, 0, 1] - dv[i, 1, 1]) / (2.0 * e0)
+        psi_rel = qw[i, 4] - psi[i]
+        psid = vw[i, 4]
+        betad = vw[i, 3]
         for s in range(2):
             sgn = 1.0 if s == 0 else -1.0
-            fs = (y_side[i, s] - y_start) / dy
+            fs = (qw[i, 0] - d[i, s, 0] - y_start) / dy
             k0 = int(math.floor(fs))
             ws = fs - k0
             Qs = 0.0
@@ -152,7 +159,7 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
                         delta = buf[1]
                         r = buf[2]
                         dt = sgn * delta
-                        approach = a0[i] + zc - z_rel[i] + (phc - phi_rel[i]) * e - gap
+                        approach = a0[i] + zc - z_rel + (phc - phi_rel) * e - gap
                         cdl = math.cos(delta)
                         dn = approach * cdl
                         if dn <= 0.0:
@@ -162,7 +169,7 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
                             # approach rate: the vehicle's vertical and roll rates, and
                             # the lateral rate through the slope of the rigid geometry
                             slope = ((z0[k0 + 1] - z0[k0]) + (phi0[k0 + 1] - phi0[k0]) * e) / dy - gslope
-                            rate = (slope * yd_rel[i] - zd_rel[i] - phid_rel[i] * e) * cdl
+                            rate = (slope * yd_rel - zd_rel - phid_rel * e) * cdl
                             N = max(0.0, N + weight * c_n * rate)
                             if N == 0.0:
                                 continue
@@ -174,11 +181,11 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0,
                             b_ = buf[6] * c13
                             cdt = math.cos(dt)
                             sdt = math.sin(dt)
-                            xi_x = -(r - r0) / r0 - psid[i] * e / V - r * betad[i] / V
-                            vy = yd_rel[i] + r * phid_rel[i] - V * psi_rel[i]
-                            vz = zd_rel[i] + e * phid_rel[i]
+                            xi_x = -(r - r0) / r0 - psid * e / V - r * betad / V
+                            vy = yd_rel + r * phid_rel - V * psi_rel
+                            vz = zd_rel + e * phid_rel
                             xi_y = (vy * cdt + vz * sdt) / V
-                            xi_sp = (psid[i] * cdt - V / r0 * sdt) / V
+                            xi_sp = (psid * cdt - V / r0 * sdt) / V
                             if use_fastsim:
                                 Fx, Fy, _ = fastsim_core(xi_x, xi_y, xi_sp, a_, b_, N, mu, G,
                                                          buf[7], buf[8], buf[9], n_fastsim)

@@ -42,6 +42,7 @@ from ..contact.geometry import ContactTable
 from ..contact.kernel import pack_table, static_approach, wheel_rail_forces
 from ..events.impact import ImpactForce
 from ..track.irregularity import TrackIrregularity
+from ..track.rail_support import RailSupport, augment
 from ..vehicle.model import Train, bumpstop_force
 from .bridge_only import SensorSet
 from .newmark import DivergenceError, Newmark, NewmarkState, WheelsetOffTable
@@ -70,14 +71,18 @@ class TrainBridgeModel:
     C: np.ndarray
     bump_rows: np.ndarray         # (n_c, n_bump, nd)
     bump_par: np.ndarray          # (n_c, 3): gap, travel, k
+    K_eff: np.ndarray             # (n_c, nd, nd) K + C gamma/(beta dt) + M/(beta dt^2)
     table: ContactTable
     tab: np.ndarray
     Q0: np.ndarray                # (n_ws,)
     a0: np.ndarray                # (n_ws,)
     gen0: np.ndarray              # (2, n_ws, 5) reference wheel-rail forces: standing, rolling
+    rl0: np.ndarray               # (2, n_ws, 2, 2) the same forces on the rails
     ws_offsets: np.ndarray        # (n_ws,)
     ws_coach: np.ndarray          # (n_ws,)
     ws_dofs: np.ndarray           # (n_ws, 5) dof indices inside its vehicle
+    rail_dofs: np.ndarray | None  # (n_ws, 4) elastic rail dofs (yL, zL, yR, zR) or None (rigid)
+    support: RailSupport | None
     carbody_x: np.ndarray         # (n_c, 2) acceleration points above the bogie centres
     rails: dict | None            # irregularity arrays on a grid (x, z_left, ... and slopes)
     structure: StructureOperator
@@ -116,71 +121,103 @@ class TrainBridgeState:
     v: np.ndarray
     a: np.ndarray
     bridge: NewmarkState
-    rail_force: np.ndarray        # (n_ws, 2, 2) last wheel-rail forces on the rails
+    rail_force: np.ndarray        # (n_ws, 2, 2) last load on the deck under each wheel
+    contact_force: np.ndarray     # (n_ws, 2, 2) last wheel-rail forces on the rails
     t_impact: float | None = None
     _tangent: dict = field(default_factory=dict)
     max_iterations: int = 0
     max_force_residual_N: float = 0.0
+    unconverged_steps: int = 0    # steps that ended at max_iter above the tolerance
     timing: dict = field(default_factory=lambda: {"structure_s": 0.0, "vehicle_contact_s": 0.0,
-                                                   "steps": 0, "iterations": 0})
+                                                   "steps": 0, "iterations": 0,
+                                                   "tangent_updates": 0})
 
 
-def _ws_kinematics(model: TrainBridgeModel, q, v):
-    """Wheelset dofs (n_ws, 5) and rates from the vehicle vectors."""
-    c = model.ws_coach[:, None]
-    return q[c, model.ws_dofs], v[c, model.ws_dofs]
+def _matvec(A: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Batched ``A[c] @ x[c]`` for (n_c, m, n) and (n_c, n)."""
+    return np.matmul(A, x[:, :, None])[:, :, 0]
 
 
-def _kernel(model: TrainBridgeModel, qw, vw, rail, V):
-    """Call the numba kernel. ``rail``: dict of per-wheelset yL, yR, zt, phit, ydt, zdt,
-    phidt, psit (track lateral/vertical/roll and rates, track yaw)."""
+def _kernel(model: TrainBridgeModel, qw, vw, d, dv, psi, V):
+    """Call the numba kernel for wheelset dofs ``qw``, rates ``vw`` (n_ws, 5) over rail
+    heads at ``d`` moving at ``dv`` (n_ws, 2 sides left/right, 2: lateral, vertical)
+    with track yaw ``psi`` (n_ws,)."""
     n = model.n_ws
     gen = np.zeros((n, 5))
     wheel = np.zeros((n, 2, 4))
     rl = np.zeros((n, 2, 2))
     status = np.zeros(n, np.int64)
-    y_side = np.column_stack([qw[:, 0] - rail["yL"], qw[:, 0] - rail["yR"]])
     t = model.table
     wheel_rail_forces(model.tab, t.z0, t.phi0, float(t.y[0]), float(t.y[1] - t.y[0]), t.r0,
-                      model.a0, y_side, qw[:, 1] - rail["zt"],
-                      qw[:, 2] - rail["phit"], vw[:, 0] - rail["ydt"], vw[:, 1] - rail["zdt"],
-                      vw[:, 2] - rail["phidt"], qw[:, 4] - rail["psit"], vw[:, 4].copy(),
-                      vw[:, 3].copy(), float(V), t.materials.G, model.mu, model.v_min,
-                      model.fastsim, 20, model.contact_damping, gen, wheel, rl, status)
+                      model.a0, model.e0, qw, vw, d, dv, psi, float(V), t.materials.G,
+                      model.mu, model.v_min, model.fastsim, 20, model.contact_damping, gen,
+                      wheel, rl, status)
     return gen, wheel, rl, status
 
 
-def _zero_rail(n):
-    z = np.zeros(n)
-    return dict(yL=z, yR=z, zt=z, phit=z, ydt=z, zdt=z, phidt=z, psit=z)
+def _contact(model: TrainBridgeModel, q, v, base_d, base_v, psi, V):
+    """Wheel-rail forces for the vehicle state ``q, v`` (n_c, nd) over rails whose deck
+    and irregularity motion under the wheels is ``base_d, base_v`` (n_ws, 2, 2); the
+    elastic rail deflection (if any) is added from the vehicle state.
+
+    Returns the deviation of the contact forces from equilibrium on the vehicle (and
+    rail) dofs ``F`` (n_c, nd), the wheel forces (n_ws, 2, 4), the forces on the rail
+    heads (n_ws, 2, 2), the status, the rail-head motion and the wheelset dofs.
+    """
+    c = model.ws_coach[:, None]
+    qw, vw = q[c, model.ws_dofs], v[c, model.ws_dofs]
+    d, dv = base_d, base_v
+    if model.rail_dofs is not None:
+        d = base_d + q[c, model.rail_dofs].reshape(-1, 2, 2)
+        dv = base_v + v[c, model.rail_dofs].reshape(-1, 2, 2)
+    gen, wheel, rl, status = _kernel(model, qw, vw, d, dv, psi, V)
+    ref = int(V >= model.v_min)
+    F = np.zeros_like(q)
+    F[c, model.ws_dofs] = gen - model.gen0[ref]
+    if model.rail_dofs is not None:
+        F[c, model.rail_dofs] = (rl - model.rl0[ref]).reshape(-1, 4)
+    return F, wheel, rl, status, d, qw
 
 
-def _tangent(model: TrainBridgeModel, V: float) -> np.ndarray:
-    """Inverse effective matrices (n_c, nd, nd): suspension plus the contact linearised
-    (central differences of the kernel) about equilibrium at speed V. Constant over a
-    run at constant speed; the coupling iteration is a modified Newton on it."""
+def _contact_dofs(model: TrainBridgeModel) -> np.ndarray:
+    """(n_ws, 5 or 9) the vehicle dofs the contact of each wheelset acts on."""
+    if model.rail_dofs is None:
+        return model.ws_dofs
+    return np.hstack([model.ws_dofs, model.rail_dofs])
+
+
+def _tangent(model: TrainBridgeModel, V: float, at: tuple | None = None) -> np.ndarray:
+    """Inverse effective matrices (n_c, nd, nd): suspension (and rail support) plus the
+    contact linearised by central differences of the kernel, about equilibrium at speed
+    V, or about ``at = (q, v, base_d, base_v, psi)`` (the current iterate of a step).
+
+    The equilibrium tangent is constant over a run at constant speed and the coupling
+    iteration is a modified Newton on it; when a wheel runs onto its flange or lifts,
+    the contact stiffness departs far from it and the iteration re-linearises (see
+    :func:`step`).
+    """
     n = model.n_ws
-    qw = np.zeros((n, 5))
-    vw = np.zeros((n, 5))
-    rail = _zero_rail(n)
-    Jq = np.zeros((n, 5, 5))
-    Jv = np.zeros((n, 5, 5))
-    for k in range(5):
-        h = 1e-6
-        dq = np.zeros((n, 5))
-        dq[:, k] = h
-        Jq[:, :, k] = (_kernel(model, qw + dq, vw, rail, V)[0]
-                       - _kernel(model, qw - dq, vw, rail, V)[0]) / (2 * h)
-        hv = 1e-4
-        dv = np.zeros((n, 5))
-        dv[:, k] = hv
-        Jv[:, :, k] = (_kernel(model, qw, vw + dv, rail, V)[0]
-                       - _kernel(model, qw, vw - dv, rail, V)[0]) / (2 * hv)
-    dt = model.dt
-    c0, c1 = 1.0 / (model.beta * dt**2), model.gamma / (model.beta * dt)
-    Keff = model.K + c1 * model.C + c0 * model.M
+    dofs = _contact_dofs(model)
+    m = dofs.shape[1]
+    c = model.ws_coach[:, None]
+    if at is None:
+        zero = np.zeros(model.M.shape[:2])
+        base = np.zeros((n, 2, 2))
+        at = (zero, zero, base, base, np.zeros(n))
+    q, v, base_d, base_v, psi = at
+    Jq = np.zeros((n, m, m))
+    Jv = np.zeros((n, m, m))
+    for k in range(m):
+        for J, h, rate in ((Jq, 1e-6, False), (Jv, 1e-4, True)):
+            dx = np.zeros_like(q)
+            dx[model.ws_coach, dofs[:, k]] = h
+            Fp, Fm = [_contact(model, *((q, v + sg * dx) if rate else (q + sg * dx, v)),
+                               base_d, base_v, psi, V)[0] for sg in (1.0, -1.0)]
+            J[:, :, k] = (Fp - Fm)[c, dofs] / (2 * h)
+    c1 = model.gamma / (model.beta * model.dt)
+    Keff = model.K_eff.copy()
     for w in range(n):
-        d = model.ws_dofs[w]
+        d = dofs[w]
         Keff[model.ws_coach[w]][np.ix_(d, d)] -= Jq[w] + c1 * Jv[w]
     return np.linalg.inv(Keff)
 
@@ -188,26 +225,29 @@ def _tangent(model: TrainBridgeModel, V: float) -> np.ndarray:
 def initial_state(model: TrainBridgeModel, speed: float, start_x: float) -> TrainBridgeState:
     """The train in equilibrium with its head at ``start_x`` on rigid, level approach
     track, moving at ``speed``; the bridge at rest."""
-    n = model.n_ws
-    z5 = np.zeros((n, 5))
-    rl = _kernel(model, z5, z5, _zero_rail(n), speed)[2]
     z = np.zeros(model.M.shape[:2])
+    base = np.zeros((model.n_ws, 2, 2))
+    rl = _contact(model, z, z, base, base, np.zeros(model.n_ws), speed)[2]
     return TrainBridgeState(0.0, float(start_x), float(speed), z, z.copy(), z.copy(),
-                            NewmarkState.at_rest(model.structure.n), rl)
+                            NewmarkState.at_rest(model.structure.n), rl, rl.copy())
 
 
 def _rails_at(model: TrainBridgeModel, x: np.ndarray, V: float):
-    """Irregularity of both rails at wheel positions x: z, y and their time rates."""
+    """Irregularity of both rails at wheel positions x: displacement and time rate
+    (n_ws, 2 sides, 2: lateral, vertical) and the track yaw (n_ws,)."""
+    n = x.size
+    d = np.zeros((n, 2, 2))
+    dv = np.zeros((n, 2, 2))
     if model.rails is None:
-        z = np.zeros(x.size)
-        return z, z, z, z, z, z, z, z, z
+        return d, dv, np.zeros(n)
     r = model.rails
     g = r["x"]
-    vals = [np.interp(x, g, r[k], left=0.0, right=0.0) for k in
-            ("z_left", "z_right", "y_left", "y_right", "dz_left", "dz_right", "dy_left", "dy_right")]
-    zL, zR, yL, yR, dzL, dzR, dyL, dyR = vals
-    psi = 0.5 * (dyL + dyR)
-    return zL, zR, yL, yR, V * dzL, V * dzR, V * dyL, V * dyR, psi
+    for side, name in enumerate(("left", "right")):
+        for comp, key in enumerate(("y", "z")):
+            d[:, side, comp] = np.interp(x, g, r[f"{key}_{name}"], left=0.0, right=0.0)
+            dv[:, side, comp] = np.interp(x, g, r[f"d{key}_{name}"], left=0.0, right=0.0)
+    psi = 0.5 * (dv[:, 0, 0] + dv[:, 1, 0])          # slopes, then rates
+    return d, V * dv, psi
 
 
 def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> dict:
@@ -226,7 +266,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     t1 = st.t + dt
     s1 = st.s + Vm * dt
     x = s1 + model.ws_offsets
-    zLi, zRi, yLi, yRi, zLdi, zRdi, yLdi, yRdi, psi = _rails_at(model, x, V1)
+    base_d, base_v, psi = _rails_at(model, x, V1)
 
     # deck points under the wheels (left and right rail of each wheelset on the deck)
     on = np.flatnonzero(model.sampler.on_deck(x))
@@ -235,12 +275,9 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     if n_on:
         xp = np.repeat(x[on], 2)
         offs = np.tile(model.rail_offsets, (n_on, 1))
-        coef, idx = model.sampler.sample(xp, offs)
-        h = 1e-3
-        cp, _ = model.sampler.sample(xp + h, offs)
-        cm, _ = model.sampler.sample(xp - h, offs)
+        coef, dcoef, idx = model.sampler.sample(xp, offs, slope=True)
         B = op.point_operator(coef[:, 1:3, :], idx)               # (n_on*2*2, n)
-        Bx = op.point_operator((cp - cm)[:, 1:3, :] / (2 * h), idx)
+        Bx = op.point_operator(dcoef[:, 1:3, :], idx)             # its x-derivative
     t_struct += perf_counter() - tick
     # vessel impact
     amp = 0.0
@@ -275,36 +312,36 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         a1 = c0 * (q1 - q - dt * v) - (0.5 / BETA - 1.0) * a
         return a1, v + dt * ((1.0 - GAMMA) * a + GAMMA * a1)
 
+    a_h, v_h = rates(np.zeros_like(q))
+    r_hist = _matvec(model.M, a_h) + _matvec(model.C, v_h)
     q1 = q + dt * v + 0.5 * dt**2 * a
-    rail_force = st.rail_force.copy()
+    rail_force = st.rail_force.copy()          # the load on the deck
+    contact = st.contact_force.copy()          # the wheel-rail forces on the rails
+    c_ws = model.ws_coach[:, None]
+    sup = model.support
+    ref = int(V1 >= model.v_min)
     integ = model.bridge_integrator
+    hist = integ.history(st.bridge)
     it = 0
-    dF = np.inf
+    dF = dF_prev = np.inf
+    last_tangent = 0
+    omega = 1.0
     for it in range(1, model.max_iter + 1):
         t0 = perf_counter()
         fb = np.zeros(op.n) + f_event
         if n_on:
             fb = fb + B.T @ rail_force[on].reshape(-1)
-        ub, vb, ab = integ.trial(st.bridge, fb)
-        zL, zR, yL, yR = zLi.copy(), zRi.copy(), yLi.copy(), yRi.copy()
-        zLd, zRd, yLd, yRd = zLdi.copy(), zRdi.copy(), yLdi.copy(), yRdi.copy()
+        ub, vb, ab = integ.trial(st.bridge, fb, hist)
+        d_rail, v_rail = base_d.copy(), base_v.copy()
         if n_on:
             d = B @ ub
             if resid_pts is not None:
                 d = d + resid_pts
-            vel = B @ vb + V1 * (Bx @ ub)
-            d = d.reshape(n_on, 2, 2)
-            vel = vel.reshape(n_on, 2, 2)
-            yL[on] += d[:, 0, 0]; zL[on] += d[:, 0, 1]; yR[on] += d[:, 1, 0]; zR[on] += d[:, 1, 1]
-            yLd[on] += vel[:, 0, 0]; zLd[on] += vel[:, 0, 1]; yRd[on] += vel[:, 1, 0]
-            zRd[on] += vel[:, 1, 1]
+            d_rail[on] += d.reshape(n_on, 2, 2)
+            v_rail[on] += (B @ vb + V1 * (Bx @ ub)).reshape(n_on, 2, 2)
         t_struct += perf_counter() - t0
-        rail = dict(yL=yL, yR=yR, zt=0.5 * (zL + zR), phit=(zL - zR) / (2 * model.e0),
-                    ydt=0.5 * (yLd + yRd), zdt=0.5 * (zLd + zRd),
-                    phidt=(zLd - zRd) / (2 * model.e0), psit=psi)
         a1, v1 = rates(q1)
-        qw, vw = _ws_kinematics(model, q1, v1)
-        gen, wheel, rl, status = _kernel(model, qw, vw, rail, V1)
+        F, wheel, rl, status, rail_d, qw = _contact(model, q1, v1, d_rail, v_rail, psi, V1)
         if status.any():
             w = int(np.flatnonzero(status)[0])
             raise WheelsetOffTable(
@@ -312,30 +349,50 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
                 f"{model.table.y[-1] * 1e3:.0f} mm) at t = {t1:.4f} s: flange climbing "
                 f"(derailment), or a numerical instability if it persists at a smaller "
                 f"solver.dt_s (now {dt:g} s)", t1, w + 1)
-        F = np.zeros_like(q1)
-        np.add.at(F, (model.ws_coach[:, None], model.ws_dofs),
-                  gen - model.gen0[int(V1 >= model.v_min)])
-        d_b = np.einsum("cij,cj->ci", model.bump_rows, q1)
-        fbump = bumpstop_force(d_b, model.bump_par[:, None, 0], model.bump_par[:, None, 1],
-                               model.bump_par[:, None, 2])
-        F -= np.einsum("cij,ci->cj", model.bump_rows, fbump)
-        R = (np.einsum("cij,cj->ci", model.M, a1) + np.einsum("cij,cj->ci", model.C, v1)
-             + np.einsum("cij,cj->ci", model.K, q1) - F)
-        dq = -np.einsum("cij,cj->ci", Kinv, R)
-        q1 = q1 + dq
-        dF = float(np.abs(rl - rail_force).max())
-        rail_force = rl
+        if model.bump_rows.shape[1]:
+            fbump = bumpstop_force(_matvec(model.bump_rows, q1), *model.bump_par.T[:, :, None])
+            F -= _matvec(model.bump_rows.transpose(0, 2, 1), fbump)
+        # M a1 + C v1 + K q1 - F, with the Newmark rates linear in q1
+        R = _matvec(model.K_eff, q1) + r_hist - F
+        q1 = q1 - omega * _matvec(Kinv, R)
         if not np.isfinite(q1).all() or np.abs(q1).max() > 1.0:
             raise DivergenceError(f"vehicle response diverged at t = {t1:.4f} s; reduce "
                                   f"solver.dt_s (now {dt:g} s)")
+        dF = float(np.abs(rl - contact).max())
+        contact = rl
+        if sup is None:
+            load = rl
+        else:
+            # the deck carries the pad forces: static share plus the support's response
+            a1, v1 = rates(q1)
+            w_r = q1[c_ws, model.rail_dofs].reshape(-1, 2, 2)
+            wd_r = v1[c_ws, model.rail_dofs].reshape(-1, 2, 2)
+            load = model.rl0[ref] + sup.stiffness_N_m * w_r + sup.damping_Ns_m * wd_r
+            dF = max(dF, float(np.abs(load - rail_force).max()))
+        rail_force = load
         if dF < model.tol * model.Q0.max():
             break
+        if dF > dF_prev:
+            # growing: the iterates jump across a contact-point change; damp the update
+            omega = max(0.5 * omega, 1.0 / 16.0)
+        else:
+            omega = min(1.0, 1.5 * omega)
+        if it - last_tangent >= 2 and dF > 0.5 * dF_prev:
+            # not contracting: a wheel is on its flange or lifting, far from the
+            # equilibrium tangent; re-linearise the contact at the current iterate
+            Kinv = _tangent(model, V1, (q1, rates(q1)[1], d_rail, v_rail, psi))
+            last_tangent = it
+            st.timing["tangent_updates"] += 1
+        dF_prev = dF
+    else:
+        st.unconverged_steps += 1
     # commit
     a1, v1 = rates(q1)
     st.q, st.v, st.a = q1, v1, a1
     st.bridge.u, st.bridge.v, st.bridge.a = ub, vb, ab
     st.bridge.t = t1
     st.rail_force = rail_force
+    st.contact_force = contact
     st.t, st.s, st.V = t1, s1, V1
     st.max_iterations = max(st.max_iterations, it)
     tm = st.timing
@@ -354,7 +411,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         sens_d = sens_d + imp.sensor_residual * amp
     return {"wheel": wheel, "carbody_acc": cb, "sensor_disp": sens_d,
             "sensor_acc": model.sensor_obs @ ab, "impact_N": amp, "iterations": it,
-            "x": x, "wheelset_lateral": qw[:, 0] - 0.5 * (yL + yR)}
+            "x": x, "wheelset_lateral": qw[:, 0] - 0.5 * (rail_d[:, 0, 0] + rail_d[:, 1, 0])}
 
 
 @dataclass
@@ -379,6 +436,8 @@ class TrainResult:
     max_force_residual_N: float
     bridge_length_m: float
     derailment: dict | None = None
+    unconverged_steps: int = 0
+    tangent_updates: int = 0
 
     @property
     def wheel_x(self) -> np.ndarray:
@@ -427,22 +486,38 @@ def simulate(model: TrainBridgeModel, st: TrainBridgeState, n_steps: int, *,
     return TrainResult(arr["t"], arr["s"], arr["V"], arr["Q"], arr["Y"], model.Q0, arr["cb"],
                        arr["yw"], model.ws_offsets, model.sensors.names, arr["sd"], arr["sa"],
                        arr["imp"], solver, st.max_iterations, st.max_force_residual_N,
-                       bridge_length, derailment)
+                       bridge_length, derailment, st.unconverged_steps,
+                       st.timing["tangent_updates"])
 
 
 def compile_model(train: Train, table: ContactTable, structure: StructureOperator,
                   sensors: SensorSet, dt: float, *, rail_offsets: np.ndarray,
                   irregularity: TrackIrregularity | None = None, impact: ImpactSetup | None = None,
                   mu: float = 0.3, fastsim: bool = False, tol: float = 1e-4,
-                  gamma: float = 0.6, contact_damping: float = 0.0) -> TrainBridgeModel:
-    """Assemble the coupled model from its parts."""
+                  gamma: float = 0.6, contact_damping: float = 0.0,
+                  rail_support: RailSupport | None = None) -> TrainBridgeModel:
+    """Assemble the coupled model from its parts.
+
+    ``rail_support``: an elastic rail under every wheel (four rail dofs per wheelset
+    appended to its vehicle, see :mod:`ttb_env.track.rail_support`); ``None``: the rail
+    heads follow the deck rigidly.
+    """
     coaches = train.coaches
-    if len({c.n_dof for c in coaches}) != 1:
-        raise ValueError("every vehicle of a train must have the same number of dofs")
-    M = np.array([c.M for c in coaches])
-    K = np.array([c.K for c in coaches])
-    C = np.array([c.C for c in coaches])
-    bump = np.array([c.bump_rows for c in coaches])
+    if len({(c.n_dof, len(c.wheelset_bodies)) for c in coaches}) != 1:
+        raise ValueError("every vehicle of a train must have the same number of dofs "
+                         "and wheelsets")
+    mats = [(c.M, c.K, c.C) for c in coaches]
+    rail_dofs = None
+    if rail_support is not None:
+        mats, rd = [], []
+        for c in coaches:
+            *mkc, dofs = augment(c.M, c.K, c.C, len(c.wheelset_bodies), rail_support)
+            mats.append(mkc)
+            rd.append(dofs)
+        rail_dofs = np.vstack(rd)
+    M, K, C = (np.array([m[i] for m in mats]) for i in range(3))
+    nd = M.shape[1]
+    bump = np.array([np.pad(c.bump_rows, ((0, 0), (0, nd - c.n_dof))) for c in coaches])
     bump_par = np.array([c.bump_par for c in coaches])
     Q0 = train.static_wheel_loads
     a0 = static_approach(table, Q0)
@@ -452,11 +527,14 @@ def compile_model(train: Train, table: ContactTable, structure: StructureOperato
         r = irregularity.rails()
         rails = {"x": irregularity.x_m, **r}
     sampler = DeckSampler(structure.fe)
+    beta = (gamma + 0.5) ** 2 / 4
     if impact is not None and impact.residual is not None and sensors.S.shape[0]:
         impact = replace(impact, sensor_residual=np.asarray(sensors.S @ impact.residual[:, 0]).ravel())
     model = TrainBridgeModel(
-        train=train, M=M, K=K, C=C, bump_rows=bump, bump_par=bump_par, table=table,
-        tab=pack_table(table), Q0=Q0, a0=a0, gen0=np.zeros((n_ws, 5)),
+        train=train, M=M, K=K, C=C, bump_rows=bump, bump_par=bump_par,
+        K_eff=K + C * gamma / (beta * dt) + M / (beta * dt**2), table=table,
+        tab=pack_table(table), Q0=Q0, a0=a0, gen0=np.zeros((2, n_ws, 5)),
+        rl0=np.zeros((2, n_ws, 2, 2)), rail_dofs=rail_dofs, support=rail_support,
         ws_offsets=train.wheelset_offsets,
         ws_coach=np.concatenate([np.full(len(c.wheelset_bodies), i) for i, c in enumerate(coaches)]),
         ws_dofs=np.vstack([c.wheelset_dofs(k) for c in coaches for k in range(len(c.wheelset_bodies))]),
@@ -467,13 +545,13 @@ def compile_model(train: Train, table: ContactTable, structure: StructureOperato
         sampler=sampler, rail_offsets=np.asarray(rail_offsets, float), sensors=sensors,
         sensor_obs=structure.observation(sensors.S) if sensors.S.shape[0] else np.zeros((0, structure.n)),
         impact=impact, dt=dt, tol=tol, mu=mu, fastsim=fastsim, e0=table.e0,
-        gamma=gamma, beta=(gamma + 0.5) ** 2 / 4, contact_damping=contact_damping)
+        gamma=gamma, beta=beta, contact_damping=contact_damping)
     # reference (equilibrium) wheel-rail forces on level rigid track, standing and
     # rolling: rolling adds the spin-creep forces, which do not depend on the speed
     # (xi_sp = -sin(delta)/r0), so q = 0 is an equilibrium at any constant speed
     z = np.zeros((n_ws, 5))
-    rail = _zero_rail(n_ws)
-    gen0 = np.stack([_kernel(model, z, z, rail, 0.0)[0],
-                     _kernel(model, z, z, rail, max(1.0, 10 * model.v_min))[0]])
-    return replace(model, gen0=gen0)
+    base = np.zeros((n_ws, 2, 2))
+    ref = [_kernel(model, z, z, base, base, np.zeros(n_ws), V)
+           for V in (0.0, max(1.0, 10 * model.v_min))]
+    return replace(model, gen0=np.stack([r[0] for r in ref]), rl0=np.stack([r[2] for r in ref]))
 

@@ -76,13 +76,21 @@ class Newmark:
             state.a = (sla.spsolve(sp.csc_matrix(self.M), r) if self.sparse
                        else np.linalg.solve(self.M, r))
 
-    def trial(self, state: NewmarkState, f_next: np.ndarray):
-        """``(u, v, a)`` at ``t + dt`` under load ``f_next``, leaving ``state`` as it is
-        (coupled solvers iterate on the load before committing)."""
+    def history(self, state: NewmarkState) -> np.ndarray:
+        """The part of the effective load that comes from ``state`` (independent of the
+        load at ``t + dt``; coupled solvers form it once per step)."""
         dt, g, b = self.dt, self.gamma, self.beta
         u, v, a = state.u, state.v, state.a
-        rhs = (f_next + self.M @ (self._c0 * u + v / (b * dt) + (0.5 / b - 1.0) * a)
-               + self.C @ (self._c1 * u + (g / b - 1.0) * v + dt * (0.5 * g / b - 1.0) * a))
+        return (self.M @ (self._c0 * u + v / (b * dt) + (0.5 / b - 1.0) * a)
+                + self.C @ (self._c1 * u + (g / b - 1.0) * v + dt * (0.5 * g / b - 1.0) * a))
+
+    def trial(self, state: NewmarkState, f_next: np.ndarray, history: np.ndarray | None = None):
+        """``(u, v, a)`` at ``t + dt`` under load ``f_next``, leaving ``state`` as it is
+        (coupled solvers iterate on the load before committing); ``history``: the
+        state's :meth:`history`, if already formed."""
+        dt, g, b = self.dt, self.gamma, self.beta
+        u, v, a = state.u, state.v, state.a
+        rhs = f_next + (self.history(state) if history is None else history)
         u1 = self._solve(rhs)
         a1 = self._c0 * (u1 - u) - v / (b * dt) - (0.5 / b - 1.0) * a
         v1 = v + dt * ((1.0 - g) * a + g * a1)
