@@ -150,3 +150,43 @@ def test_user_profile_file(tmp_path):
     bad.write_text("s_mm,value_mm\n1,2\n")
     with pytest.raises(ValueError, match="kind"):
         read_profile_csv(bad)
+
+
+@pytest.mark.parametrize("c_n", [0.0, 7.5e4])
+def test_kernel_forces_are_continuous_in_y_with_contact_damping(c_n):
+    # the coupling iteration needs forces continuous in the wheelset's lateral position;
+    # with a lateral velocity and contact damping, across every table point from the
+    # tread to deep flange contact (the contact-point jumps included)
+    import math
+
+    from ttb_env.contact import named_table
+    from ttb_env.contact.kernel import pack_table, static_approach, wheel_rail_forces
+
+    t = named_table("new")
+    tab = pack_table(t)
+    Q0 = np.array([70e3])
+    a0 = static_approach(t, Q0)
+    dy = float(t.y[1] - t.y[0])
+    z22 = np.zeros((1, 2, 2))
+
+    def forces(y, yd=0.2):
+        qw = np.array([[y, 0.0, 0.0, 0.0, 0.0]])
+        vw = np.array([[yd, 0.0, 0.0, -40.0 / t.r0, 0.0]])
+        out = (np.zeros((1, 5)), np.zeros((1, 2, 4)), np.zeros((1, 2, 2)), np.zeros(1, np.int64))
+        wheel_rail_forces(tab, t.z0, t.phi0, float(t.y[0]), dy, t.r0, a0, t.e0, qw, vw, z22,
+                          z22, np.zeros(1), 40.0, t.materials.G, 0.3, 0.1, False, 20, c_n, *out)
+        return out[0][0]
+
+    eps = 1e-10
+    worst = 0.0
+    for k in range(int(round((0.0 - t.y[0]) / dy)), int(round((0.0085 - t.y[0]) / dy))):
+        yk = float(t.y[0] + k * dy)
+        f = [forces(yk + m * eps) for m in (-3, -1, 1, 3)]
+        jump = np.abs(f[2] - f[1]).max()
+        local = max(np.abs(f[1] - f[0]).max(), np.abs(f[3] - f[2]).max())
+        worst = max(worst, jump - local)
+    # continuous: across a table point the forces change as they do over the same
+    # distance inside an interval (on the flange, 1e10 N/m x 2e-10 m ~ 10 N); a jump of
+    # the damping force would be c_n * 0.2 m/s * (change of slope), ~1e5 N
+    assert worst < 1e-3 * 70e3 * 1e-3, worst
+    assert math.isfinite(worst)

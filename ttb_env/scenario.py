@@ -234,7 +234,8 @@ class ContactSpec:
                       doc="tangential law: Kalker linear + Shen-Hedrick-Elkins, or FASTSIM")
     normal_damping_Ns_m: float = spec(0.0, lo=0.0, hi=1e7, unit="N s/m",
                                       doc="normal damping per contact patch, in contact only "
-                                          "(rail-pad damping of a rigid-rail model; 0 = pure Hertz)")
+                                          "(rail-pad damping of a rigid-rail model; 0 = pure Hertz; "
+                                          "elastic rails carry their pad damping already)")
 
 
 @dataclass(frozen=True)

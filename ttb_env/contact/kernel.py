@@ -8,7 +8,10 @@ contact position matches within 1 mm; a patch present at only one of the two poi
 are thus continuous in y (which the implicit coupling iteration needs) and a jump of
 the contact point (tread to flange) is never smeared into a fictitious intermediate
 contact. It then computes the normal force of every patch with Hertz (``N = C_H delta^1.5``,
-zero in separation), the creepages, the Kalker linear forces saturated by
+zero in separation; optionally plus ``c_n`` times the normal closing velocity of wheel
+and rail at the patch, ``(y' + r phi') sin delta_t - (z' + e phi') cos delta_t``, scaled
+by ``min(1, (delta / a0)^1.5)`` so that it vanishes at first contact like the Hertz
+force (Hunt-Crossley-like) and never pulling), the creepages, the Kalker linear forces saturated by
 Shen-Hedrick-Elkins (or FASTSIM), and returns
 
 - the generalised force on the wheelset dofs ``(y, z, roll, spin, yaw)``;
@@ -131,10 +134,8 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                                     if dyc < best:
                                         best = dyc
                                         qm = q
-                            gslope = 0.0
                             if qm >= 0:
                                 used1[qm] = True
-                                gslope = (tab[k0 + 1, s, qm, 0] - tab[k0, s, p, 0]) / dy
                                 for f in range(N_FIELDS):
                                     buf[f] = (1.0 - ws) * tab[k0, s, p, f] + ws * tab[k0 + 1, s, qm, f]
                                 e = buf[3] - (y0 + ws * dy)
@@ -148,7 +149,6 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                             if used1[p]:
                                 continue
                             # a patch that starts at the next point fades in
-                            gslope = 0.0
                             weight = ws
                             for f in range(N_FIELDS):
                                 buf[f] = tab[k0 + 1, s, p, f]
@@ -166,11 +166,14 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                             continue
                         N = weight * buf[4] * dn ** 1.5
                         if c_n > 0.0:
-                            # approach rate: the vehicle's vertical and roll rates, and
-                            # the lateral rate through the slope of the rigid geometry
-                            slope = ((z0[k0 + 1] - z0[k0]) + (phi0[k0 + 1] - phi0[k0]) * e) / dy - gslope
-                            rate = (slope * yd_rel - zd_rel - phid_rel * e) * cdl
-                            N = max(0.0, N + weight * c_n * rate)
+                            # the normal closing velocity of wheel and rail at the patch
+                            # (continuous in y: delta, e and r are interpolated), damped
+                            # by c_n from the static approach on and less below it, so
+                            # the force starts from zero when a patch comes into contact
+                            rate = ((yd_rel + r * phid_rel) * math.sin(dt)
+                                    - (zd_rel + e * phid_rel) * math.cos(dt))
+                            ramp = min(1.0, (dn / a0[i]) ** 1.5)
+                            N = max(0.0, N + weight * c_n * ramp * rate)
                             if N == 0.0:
                                 continue
                         Fx = 0.0

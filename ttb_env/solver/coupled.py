@@ -15,14 +15,25 @@ contact on rigid rails) and leaves the vehicle-body modes (1-10 Hz) undamped to
 1. the train advances (speed constant over the step); wheel positions, irregularity
    and the deck points under the wheels (Hermite shape functions, rail offsets) are
    evaluated once;
-2. fixed-point iteration: the bridge takes a trial step under the current wheel-rail
-   forces (plus the vessel impact); the rail motion under each wheel follows
-   (displacement, and velocity including the convective ``V du/dx`` term); the vehicles
-   take one modified-Newton Newmark update with a constant tangent (suspension plus the
-   contact linearised at the current speed); the kernel gives new wheel-rail forces;
-3. the iteration stops when the change of the wheel-rail forces falls below
-   ``tol * Q0`` (reported as ``max_iterations`` and ``max_force_residual_N``), and the
-   step is committed.
+2. fixed-point iteration: the bridge takes a trial step under the current loads on the
+   deck (plus the vessel impact); the rail motion under each wheel follows
+   (displacement, and velocity including the convective ``V du/dx`` term, from the
+   exact x-derivative of the shape functions); the vehicles take one modified-Newton
+   Newmark update on a tangent (suspension plus the contact linearised at equilibrium,
+   constant at constant speed); the kernel gives new wheel-rail forces;
+3. the iteration stops when the change of the wheel-rail forces (and of the pad forces
+   on elastic rails) falls below ``tol * Q0`` (reported as ``max_iterations`` and
+   ``max_force_residual_N``), and the step is committed. When a wheel runs onto its
+   flange or lifts, the contact stiffness departs far from the equilibrium tangent: an
+   iteration that stops contracting re-linearises the contact at the current iterate,
+   and one whose residual grows has its updates damped (halved, then regrown by 1.5
+   per contracting iteration). A step that still ends above the tolerance after
+   ``max_iter`` is committed and counted (``unconverged_steps``).
+
+Elastic rails (``rail_support``): four more dofs per wheelset, the deflections of the
+two rail heads under it relative to the deck (:mod:`ttb_env.track.rail_support`),
+integrated with the vehicles; the contact acts between wheel and rail mass and the deck
+carries the pad forces (static share plus ``k w + c w'``).
 
 Vehicle coordinates are deviations from equilibrium on rigid level track, and the
 wheel-rail forces enter as their deviation from the equilibrium ones (standing, or
@@ -208,12 +219,12 @@ def _tangent(model: TrainBridgeModel, V: float, at: tuple | None = None) -> np.n
     Jq = np.zeros((n, m, m))
     Jv = np.zeros((n, m, m))
     for k in range(m):
-        for J, h, rate in ((Jq, 1e-6, False), (Jv, 1e-4, True)):
+        for J, step, rate in ((Jq, 1e-6, False), (Jv, 1e-4, True)):
             dx = np.zeros_like(q)
-            dx[model.ws_coach, dofs[:, k]] = h
+            dx[model.ws_coach, dofs[:, k]] = step
             Fp, Fm = [_contact(model, *((q, v + sg * dx) if rate else (q + sg * dx, v)),
                                base_d, base_v, psi, V)[0] for sg in (1.0, -1.0)]
-            J[:, :, k] = (Fp - Fm)[c, dofs] / (2 * h)
+            J[:, :, k] = (Fp - Fm)[c, dofs] / (2 * step)
     c1 = model.gamma / (model.beta * model.dt)
     Keff = model.K_eff.copy()
     for w in range(n):
@@ -325,8 +336,11 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     it = 0
     dF = dF_prev = np.inf
     last_tangent = 0
+    relinearise = True
+    Kinv_prev = Kinv
     omega = 1.0
     for it in range(1, model.max_iter + 1):
+        omega_used = omega            # the damping of the update that gave this iterate
         t0 = perf_counter()
         fb = np.zeros(op.n) + f_event
         if n_on:
@@ -370,16 +384,22 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
             load = model.rl0[ref] + sup.stiffness_N_m * w_r + sup.damping_Ns_m * wd_r
             dF = max(dF, float(np.abs(load - rail_force).max()))
         rail_force = load
-        if dF < model.tol * model.Q0.max():
+        # a damped update changes the forces by omega of the full correction
+        if dF < model.tol * model.Q0.max() * omega_used:
             break
         if dF > dF_prev:
             # growing: the iterates jump across a contact-point change; damp the update
             omega = max(0.5 * omega, 1.0 / 16.0)
         else:
             omega = min(1.0, 1.5 * omega)
-        if it - last_tangent >= 2 and dF > 0.5 * dF_prev:
+        if last_tangent and it == last_tangent + 1 and dF > dF_prev:
+            # the re-linearised tangent made it worse (the iterate sits where a contact
+            # patch emerges): go back to the previous one for the rest of the step
+            Kinv, relinearise = Kinv_prev, False
+        elif relinearise and it - last_tangent >= 2 and dF > 0.5 * dF_prev:
             # not contracting: a wheel is on its flange or lifting, far from the
             # equilibrium tangent; re-linearise the contact at the current iterate
+            Kinv_prev = Kinv
             Kinv = _tangent(model, V1, (q1, rates(q1)[1], d_rail, v_rail, psi))
             last_tangent = it
             st.timing["tangent_updates"] += 1
