@@ -74,6 +74,15 @@ SHORT_TRAIN = ["--set", "train.n_coaches=1", "--set", "train.until='duration'",
                "--set", "event.start_time_s=0.2"]
 
 
+def test_run_train_on_elastic_rails_reports_the_support(capsys):
+    assert main(["run", "sea-bridge-ship-impact", *SHORT_TRAIN, "--set",
+                 "track.support.model='elastic'", "--set", "contact.normal_damping_Ns_m=0",
+                 "--json"]) == 0
+    sup = json.loads(capsys.readouterr().out)["train"]["rail_support"]
+    assert sup["model"] == "elastic"
+    assert 200 < sup["frequency_hz_vertical"] < 300 and sup["mass_kg_lateral"] > 0
+
+
 def test_run_train_json_out_and_plot(tmp_path, capsys):
     out = tmp_path / "train"
     assert main(["run", "sea-bridge-ship-impact", *SHORT_TRAIN, "--out", str(out), "--json",
@@ -85,6 +94,8 @@ def test_run_train_json_out_and_plot(tmp_path, capsys):
         assert key in t
     assert set(t["max_carbody_acc_m_s2"]) == {"vertical", "lateral"}
     assert len(t["per_wheelset"]) == 4 and t["coupling"]["max_iterations"] >= 1
+    assert t["coupling"]["unconverged_steps"] == 0 and "tangent_updates" in t["coupling"]
+    assert t["rail_support"] == {"model": "rigid"}
     assert t["exceedances"]["derailment_coefficient"]["limit"] == 1.2
     meta = json.loads((out / "train_histories.json").read_text())
     import numpy as np
