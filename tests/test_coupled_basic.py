@@ -132,3 +132,19 @@ def test_fastsim_option_matches_linear_creep_at_small_creepage():
     motion = np.ptp(out[False])
     assert motion > 1e-4
     assert np.abs(out[True] - out[False]).max() < 0.02 * motion
+
+
+def test_bumpstop_force_is_the_progressive_law():
+    from ttb_env.vehicle.model import bumpstop_force
+    gap, travel, k = 0.03, 0.01, 2e6
+    d = np.array([0.0, 0.02, 0.03, 0.035, 0.04, 0.05, -0.035, -0.05])
+    s = np.abs(d) - gap
+    want = np.sign(d) * np.where(s <= 0, 0.0, np.where(s <= travel, k * s**2 / (2 * travel),
+                                                       k * (travel / 2 + s - travel)))
+    np.testing.assert_allclose(bumpstop_force(d, gap, travel, k), want, rtol=1e-14, atol=1e-9)
+    # continuous with a continuous slope where the progressive travel ends
+    h = 1e-9
+    f = lambda x: float(bumpstop_force(np.array([x]), gap, travel, k)[0])  # noqa: E731
+    assert f(gap + travel + h) == pytest.approx(f(gap + travel - h), abs=1e-2)
+    assert (f(gap + travel + 2 * h) - f(gap + travel + h)) / h == pytest.approx(k, rel=1e-3)
+    assert (f(gap + travel - h) - f(gap + travel - 2 * h)) / h == pytest.approx(k, rel=1e-3)

@@ -65,8 +65,10 @@ class Newmark:
             self._lu = sla.splu(sp.csc_matrix(keff))
             self._solve = self._lu.solve
         else:
-            lu = la.lu_factor(np.asarray(keff))
-            self._solve = lambda b: la.lu_solve(lu, b, check_finite=False)
+            # modal systems are small and dense: one matrix-vector product per solve
+            # (coupled solvers call it every iteration)
+            inv = la.inv(np.asarray(keff), check_finite=False)
+            self._solve = inv.__matmul__
 
     def initial_acceleration(self, state: NewmarkState, f0: np.ndarray) -> None:
         """Set ``a = M^-1 (f0 - C v - K u)`` (skipped when the right side is zero, which

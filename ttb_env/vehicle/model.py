@@ -163,10 +163,9 @@ def bumpstop_force(d: np.ndarray, gap: float, travel: float, k_max: float) -> np
     """Bumpstop force (N, opposing ``d``) for relative lateral displacement ``d`` (m):
     zero inside the gap, then ``k_max s^2/(2 travel)`` over the progressive travel
     ``s <= travel`` and linear with ``k_max`` beyond."""
-    s = np.abs(d) - gap
-    f = np.where(s <= 0, 0.0, np.where(s <= travel, k_max * s**2 / (2 * travel),
-                                       k_max * (travel / 2 + (s - travel))))
-    return np.sign(d) * f
+    s = np.maximum(np.abs(d) - gap, 0.0)
+    p = np.minimum(s, travel)
+    return np.sign(d) * (k_max * (p * p / (2 * travel) + (s - p)))
 
 
 @dataclass(frozen=True)
