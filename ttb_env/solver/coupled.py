@@ -326,6 +326,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
     a_h, v_h = rates(np.zeros_like(q))
     r_hist = _matvec(model.M, a_h) + _matvec(model.C, v_h)
     q1 = q + dt * v + 0.5 * dt**2 * a
+    a1, v1 = rates(q1)
     rail_force = st.rail_force.copy()          # the load on the deck
     contact = st.contact_force.copy()          # the wheel-rail forces on the rails
     c_ws = model.ws_coach[:, None]
@@ -354,7 +355,6 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
             d_rail[on] += d.reshape(n_on, 2, 2)
             v_rail[on] += (B @ vb + V1 * (Bx @ ub)).reshape(n_on, 2, 2)
         t_struct += perf_counter() - t0
-        a1, v1 = rates(q1)
         F, wheel, rl, status, rail_d, qw = _contact(model, q1, v1, d_rail, v_rail, psi, V1)
         if status.any():
             w = int(np.flatnonzero(status)[0])
@@ -369,6 +369,7 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
         # M a1 + C v1 + K q1 - F, with the Newmark rates linear in q1
         R = _matvec(model.K_eff, q1) + r_hist - F
         q1 = q1 - omega * _matvec(Kinv, R)
+        a1, v1 = rates(q1)
         if not np.isfinite(q1).all() or np.abs(q1).max() > 1.0:
             raise DivergenceError(f"vehicle response diverged at t = {t1:.4f} s; reduce "
                                   f"solver.dt_s (now {dt:g} s)")
@@ -378,7 +379,6 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
             load = rl
         else:
             # the deck carries the pad forces: static share plus the support's response
-            a1, v1 = rates(q1)
             w_r = q1[c_ws, model.rail_dofs].reshape(-1, 2, 2)
             wd_r = v1[c_ws, model.rail_dofs].reshape(-1, 2, 2)
             load = model.rl0[ref] + sup.stiffness_N_m * w_r + sup.damping_Ns_m * wd_r
@@ -400,14 +400,13 @@ def step(model: TrainBridgeModel, st: TrainBridgeState, accel: float = 0.0) -> d
             # not contracting: a wheel is on its flange or lifting, far from the
             # equilibrium tangent; re-linearise the contact at the current iterate
             Kinv_prev = Kinv
-            Kinv = _tangent(model, V1, (q1, rates(q1)[1], d_rail, v_rail, psi))
+            Kinv = _tangent(model, V1, (q1, v1, d_rail, v_rail, psi))
             last_tangent = it
             st.timing["tangent_updates"] += 1
         dF_prev = dF
     else:
         st.unconverged_steps += 1
     # commit
-    a1, v1 = rates(q1)
     st.q, st.v, st.a = q1, v1, a1
     st.bridge.u, st.bridge.v, st.bridge.a = ub, vb, ab
     st.bridge.t = t1
