@@ -9,7 +9,7 @@ from scipy.integrate import solve_ivp
 from ttb_env.contact import cone_wheel, contact_table, named_table, rail_60e1
 from ttb_env.scenario import load
 from ttb_env.simulation import compile_bridge
-from ttb_env.solver.coupled import compile_model, initial_state, simulate, step
+from ttb_env.solver import Excitation, build_model, initial_state, simulate, step
 from ttb_env.vehicle import build_train, free_wheelset, sprung_mass_vehicle, train_of
 
 RAILS = np.array([[0.0, 0.7175, 0.0], [0.0, -0.7175, 0.0]])
@@ -20,7 +20,10 @@ def _model(vehicles_or_train, table, kind="full", dt=1e-3, extra=()):
                                        "solver.cutoff_hz=150", *extra])
     cb = compile_bridge(s)
     train = vehicles_or_train if hasattr(vehicles_or_train, "coaches") else train_of(vehicles_or_train)
-    return s, cb, compile_model(train, table, cb.structure, cb.sensors, dt, rail_offsets=RAILS)
+    return s, cb, build_model(train, table, cb.structure, cb.sensors, dt, rail_offsets=RAILS)
+
+
+NONE = Excitation()                               # level rigid track, no event
 
 
 @pytest.mark.parametrize("profile", ["new", "worn"])
@@ -28,9 +31,7 @@ def test_standing_train_keeps_static_wheel_loads(profile):
     # "worn" touches with two patches already when centred: both must share Q0
     _, _, m = _model(build_train("case-a-double-deck", 1), named_table(profile))
     st = initial_state(m, 0.0, -200.0)           # on rigid approach track
-    for _ in range(50):
-        out = step(m, st)
-    Q = out["wheel"][:, :, 0]
+    Q = step(m, NONE, st, 50).Q[0]
     np.testing.assert_allclose(Q, np.broadcast_to(m.Q0[:, None], Q.shape), rtol=1e-6)
     assert np.abs(st.q).max() < 1e-9
 
@@ -38,7 +39,7 @@ def test_standing_train_keeps_static_wheel_loads(profile):
 def test_running_on_rigid_straight_track_keeps_every_index_constant():
     _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"))
     st = initial_state(m, 150 / 3.6, -800.0)     # stays off the bridge for the whole run
-    res = simulate(m, st, 400)
+    res = simulate(m, NONE, st, 400)
     for arr in (res.Q, res.Y):
         assert np.ptp(arr, axis=0).max() < 1e-6 * m.Q0.max()
     assert np.abs(res.Q / m.Q0[None, :, None] - 1).max() < 1e-3   # spin creep, no load transfer
@@ -52,55 +53,72 @@ def test_wheelset_spin_angle_is_free_and_never_read_as_divergence():
     from ttb_env.vehicle.model import PITCH
     _, _, m = _model(build_train("case-a-double-deck", 1), named_table("worn"))
     ref, spun = (initial_state(m, 150 / 3.6, -300.0) for _ in range(2))
-    spun.q = spun.q.copy()
-    spun.q[m.ws_coach, m.ws_dofs[:, PITCH]] = 3.0
-    assert not m.bounded[m.ws_coach, m.ws_dofs[:, PITCH]].any() and m.bounded.sum() == 35 - 4
+    v = m.veh
+    spun.q[v.ws_coach, v.ws_dofs[:, PITCH]] = 3.0
+    assert not v.bounded[v.ws_coach, v.ws_dofs[:, PITCH]].any() and v.bounded.sum() == 35 - 4
     for _ in range(20):
-        a, b = step(m, ref), step(m, spun)
-    np.testing.assert_allclose(a["wheel"], b["wheel"], rtol=1e-12)   # round-off only
-    np.testing.assert_allclose(spun.q[m.ws_coach, m.ws_dofs[:, PITCH]] - 3.0,
-                               ref.q[m.ws_coach, m.ws_dofs[:, PITCH]], atol=1e-12)
+        a = step(m, NONE, ref)
+        wa = (a.Q.copy(), a.Y.copy())
+        b = step(m, NONE, spun)
+        np.testing.assert_allclose(wa[0], b.Q, rtol=1e-12)           # round-off only
+        np.testing.assert_allclose(wa[1], b.Y, rtol=1e-12, atol=1e-12 * m.Q0.max())
+    np.testing.assert_allclose(spun.q[v.ws_coach, v.ws_dofs[:, PITCH]] - 3.0,
+                               ref.q[v.ws_coach, v.ws_dofs[:, PITCH]], atol=1e-12)
 
 
 def test_a_step_that_does_not_converge_is_redone_in_halves_from_its_start():
     # with a tolerance no iteration meets, every level fails: one step of dt must then
     # equal four steps of dt/4 taken from the same start (the failed attempts leave no
     # trace in the state), with 1 + 2 halvings and the step counted unconverged once
-    import copy
-    from dataclasses import replace
-    from ttb_env.solver.coupled import _finer, _step_once
+    from ttb_env.solver.engine import _one
     _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"), kind="reduced")
-    m = replace(m, tol=1e-30, max_iter=3)
+    m = m.with_solver(tol=1e-30, max_iter=3)
     st = initial_state(m, 150 / 3.6, 10.0)          # the front bogie on the beam
-    for _ in range(30):
-        step(m, st)
-    ref = copy.deepcopy(st)
-    n_unconv, n_halved = st.unconverged_steps, st.timing["halved_steps"]
-    out = step(m, st)
-    fine = _finer(_finer(m, ref), ref)
-    assert fine.dt == pytest.approx(m.dt / 4)
+    step(m, NONE, st, 30)
+    ref = st.copy()
+    before = st.diagnostics
+    out = step(m, NONE, st)
+    assert m.veh.dts[2] == pytest.approx(m.dt / 4)
+    ns = 3 * len(m.sensors.names)
+    sd, sa = np.zeros(ns), np.zeros(ns)
+    ex = NONE.arrays(m)
     for _ in range(4):
-        last = _step_once(fine, ref, 0.0)
+        assert _one(m, ex, ref, 2, 0.0, sd, sa) == 1              # not converged, committed
     assert st.t == pytest.approx(ref.t, abs=1e-12) and st.s == pytest.approx(ref.s)
     np.testing.assert_allclose(st.q, ref.q, rtol=1e-12, atol=1e-15)
-    np.testing.assert_allclose(st.bridge.u, ref.bridge.u, rtol=1e-12, atol=1e-18)
-    np.testing.assert_allclose(out["wheel"], last["wheel"], rtol=1e-12)
-    assert st.timing["halved_steps"] - n_halved == 3
-    assert st.unconverged_steps - n_unconv == 1
+    np.testing.assert_allclose(st.bridge_u, ref.bridge_u, rtol=1e-12, atol=1e-18)
+    np.testing.assert_allclose(out.Q[0], step(m, NONE, ref, 0).Q[0], rtol=1e-12)
+    after = st.diagnostics
+    assert after.halved_steps - before.halved_steps == 3
+    assert after.unconverged_steps - before.unconverged_steps == 1
+
+
+def test_state_copy_is_independent_and_restore_rewinds():
+    _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"), kind="reduced")
+    st = initial_state(m, 150 / 3.6, -20.0)
+    step(m, NONE, st, 200)
+    snap = st.copy()
+    assert not any(np.shares_memory(a, b) for a, b in zip(st.arrays, snap.arrays))
+    Q1 = step(m, NONE, st, 300).Q[0].copy()
+    assert snap.t == pytest.approx(0.2) and st.t == pytest.approx(0.5)   # untouched copy
+    st.restore(snap)
+    assert st.t == pytest.approx(0.2)
+    np.testing.assert_array_equal(step(m, NONE, st, 300).Q[0], Q1)      # same path again
 
 
 def test_start_from_rest_and_accelerate_rebuilds_the_tangent_when_creep_switches_on():
     # below v_min the kernel has no creep forces; a tangent cached there and reused just
     # above it (same 0.1 m/s bin) made this run diverge at t = 0.28 s. The tangent now
     # belongs to a speed bin and a creep regime: the run needs no halving at all
+    from ttb_env.solver.engine import _workspace
     _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"))
     st = initial_state(m, 0.0, -100.0)            # at rest on rigid, level approach track
-    for _ in range(1500):
-        out = step(m, st, accel=1.0)
+    out = step(m, NONE, st, 1500, accel=1.0)
     assert st.V == pytest.approx(1.5, rel=1e-9)
-    assert st.unconverged_steps == 0 and st.timing["halved_steps"] == 0
-    assert {k[2] for k in st._tangent} == {True}  # the standstill tangent was dropped
-    assert np.abs(out["wheel"][:, :, 0] / m.Q0[:, None] - 1).max() < 1e-3
+    d = st.diagnostics
+    assert d.unconverged_steps == 0 and d.halved_steps == 0
+    assert _workspace(m).Kinv_key[0, 1] == 1.0    # the standstill tangent was dropped
+    assert np.abs(out.Q[0] / m.Q0[:, None] - 1).max() < 1e-3
 
 
 def yang_yau_series(L, EI, m, ms, ks, v, n_modes=10, g=9.81):
@@ -137,7 +155,7 @@ def test_moving_sprung_mass_matches_modal_series(kind):
     veh = sprung_mass_vehicle(ms, ks)
     s, cb, model = _model([veh], named_table("new"), kind, dt=5e-4)
     st = initial_state(model, v, 0.5)               # its wheel starts over the support
-    res = simulate(model, st, int(round(L / v / model.dt)))
+    res = simulate(model, NONE, st, int(round(L / v / model.dt)))
     sim_mid = np.abs(res.sensor_disp[:, 0, 2]).max()
     sim_acc = np.abs(res.carbody_acc[:, 0, 0, 1]).max()
     # 1 %: the Hertz contact in series with the suspension (0.1 % on the vehicle
@@ -156,7 +174,7 @@ def test_free_conical_wheelset_follows_klingel():
     V = 3.0
     st = initial_state(model, V, -400.0)
     st.q[0, 0] = 2e-3                              # lateral offset, then let it run
-    res = simulate(model, st, int(3.2 * lam / V / model.dt))
+    res = simulate(model, NONE, st, int(3.2 * lam / V / model.dt))
     y = res.wheelset_lateral[:, 0]
     x = res.head_x_m
     up = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
@@ -178,13 +196,11 @@ def test_fastsim_option_matches_linear_creep_at_small_creepage():
     for fast in (False, True):
         s = load("simply-supported-beam", ["event.type='none'"])
         cb = compile_bridge(s)
-        from dataclasses import replace
-        m = compile_model(train_of([free_wheelset()]), table, cb.structure, cb.sensors, 2e-3,
-                          rail_offsets=RAILS)
-        m = replace(m, fastsim=fast)
+        m = build_model(train_of([free_wheelset()]), table, cb.structure, cb.sensors, 2e-3,
+                        rail_offsets=RAILS, fastsim=fast)
         st = initial_state(m, 3.0, -400.0)
         st.q[0, 0] = 1e-3
-        out[fast] = simulate(m, st, 400).wheelset_lateral[:, 0]
+        out[fast] = simulate(m, NONE, st, 400).wheelset_lateral[:, 0]
     # FASTSIM on its 20 x 20 grid differs from linear theory by ~0.3 % (second order);
     # measured against the motion itself, not the initial offset (0.07 % here)
     motion = np.ptp(out[False])

@@ -35,12 +35,13 @@ def test_chinese_spectrum_is_nearly_continuous_at_its_breakpoints():
             assert a == pytest.approx(b, rel=0.08), (comp, f)
 
 
-def test_sample_variance_matches_spectrum():
+@pytest.mark.parametrize("method", ["fft", "harmonic"])
+def test_sample_variance_matches_spectrum(method):
     spec = german("low")
     std = []
     for seed in range(6):
         irr = generate(spec, 0.0, 3000.0, seed=seed, dx_m=0.5, wavelength_range_m=(3.0, 150.0),
-                       n_harmonics=1000, components=("vertical",))
+                       n_harmonics=1000, components=("vertical",), method=method)
         std.append(irr.std("vertical"))
     target = math.sqrt(spec.variance("vertical", 3.0, 150.0))
     # ensemble mean of sample std over 3 km (20 longest wavelengths): sampling error of the
@@ -64,6 +65,44 @@ def test_target_std_seed_and_rail_convention():
     # slopes are the exact derivative of the tabulated values
     num = np.gradient(a.values["vertical"], a.x_m)
     assert np.abs(num - a.slopes["vertical"])[5:-5].max() < 0.02 * np.abs(a.slopes["vertical"]).max()
+
+
+def test_fft_sample_has_the_spectrum_in_every_octave():
+    # the FFT draw puts its harmonics on the frequency grid of twice the sample: the
+    # variance of each octave of the band must be the spectrum's. Over the sample (half
+    # the period) neighbouring harmonics are not orthogonal, so an octave's sample
+    # variance scatters by 10-30 % per seed (most in the longest octave, ~40 harmonics);
+    # the mean of eight seeds came within 1-9 % of the spectrum, 15 % leaves room for
+    # other platforms' round-off only, a wrong amplitude (a factor 2 in dw, a lost
+    # one-sided factor) is far outside it
+    spec = german("low")
+    lam = (3.0, 96.0)
+    edges = [3.0, 6.0, 12.0, 24.0, 48.0, 96.0]
+    got = np.zeros(len(edges) - 1)
+    for seed in range(8):
+        irr = generate(spec, 0.0, 2000.0, seed=seed, dx_m=0.25, wavelength_range_m=lam,
+                       components=("vertical",))
+        z = irr.values["vertical"]
+        f = np.fft.rfftfreq(z.size, irr.dx) * 2 * math.pi
+        P = np.abs(np.fft.rfft(z)) ** 2 * 2 / z.size**2
+        for i in range(len(edges) - 1):
+            band = (f >= 2 * math.pi / edges[i + 1]) & (f < 2 * math.pi / edges[i])
+            got[i] += P[band].sum() / 8
+    want = [spec.variance("vertical", edges[i], edges[i + 1]) for i in range(len(edges) - 1)]
+    np.testing.assert_allclose(got, want, rtol=0.15)
+
+
+def test_harmonic_method_reproduces_the_earlier_samples():
+    # values of this draw computed by the code of commit d7a3a59 (harmonic synthesis
+    # was the only method then): cases recorded before 0.2 stay reproducible
+    a = generate(fra(5), -50.0, 300.0, seed=7, dx_m=0.1, method="harmonic")
+    i = [0, 777, 2999]
+    np.testing.assert_allclose(a.values["vertical"][i], [0.013788867023090724, -0.003684076180763805,
+                                                         0.015217171783678922], rtol=1e-12)
+    np.testing.assert_allclose(a.slopes["alignment"][i], [-0.002703269865591237, -0.0015855186731409602,
+                                                          -0.0009948027340291252], rtol=1e-12)
+    with pytest.raises(ValueError, match="method = 'spline'"):
+        generate(fra(5), 0.0, 100.0, seed=0, method="spline")
 
 
 def test_rail_deformation_superposition():

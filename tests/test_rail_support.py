@@ -11,7 +11,7 @@ from scipy.sparse.linalg import spsolve
 from ttb_env.contact import named_table
 from ttb_env.scenario import ScenarioError, load
 from ttb_env.simulation import compile_bridge
-from ttb_env.solver.coupled import compile_model, initial_state, simulate
+from ttb_env.solver import Excitation, build_model, initial_state, simulate
 from ttb_env.track import TrackIrregularity
 from ttb_env.track.rail_support import RailSupport, winkler_wavenumber
 from ttb_env.vehicle import sprung_mass_vehicle, train_of
@@ -86,10 +86,10 @@ def test_harmonic_rail_excitation_matches_the_linear_chain(support):
                             {"vertical": dz, "alignment": zero, "cross_level": zero,
                              "gauge": zero})
     dt = 1e-4
-    model = compile_model(train_of([sprung_mass_vehicle(ms, ks, cs, m_w=mw)]),
-                          named_table("new"), cb.structure, cb.sensors, dt,
-                          rail_offsets=RAILS, irregularity=irr, rail_support=sup)
-    res = simulate(model, initial_state(model, V, x0), int(round(0.7 / dt)))
+    model = build_model(train_of([sprung_mass_vehicle(ms, ks, cs, m_w=mw)]),
+                        named_table("new"), cb.structure, cb.sensors, dt,
+                        rail_offsets=RAILS, rail_support=sup)
+    res = simulate(model, Excitation(irr), initial_state(model, V, x0), int(round(0.7 / dt)))
     omega = 2 * math.pi * V / lam
     keep = res.time_s >= res.time_s[-1] - 0.2        # steady state, 6 periods
     t = res.time_s[keep]
@@ -97,7 +97,7 @@ def test_harmonic_rail_excitation_matches_the_linear_chain(support):
     basis = np.column_stack([np.cos(omega * t), np.sin(omega * t), np.ones_like(t)])
     coef = np.linalg.lstsq(basis, dQ, rcond=None)[0]
     measured = math.hypot(coef[0], coef[1])
-    kH = 1.5 * model.Q0[0] / model.a0[0]            # dQ/da of Q ~ a^1.5
+    kH = 1.5 * model.Q0[0] / model.veh.a0[0]            # dQ/da of Q ~ a^1.5
     rail = None if sup is None else (sup.mass_kg[1], sup.stiffness_N_m[1], sup.damping_Ns_m[1])
     expected = abs(_chain_force_amplitude(omega, A, ms, ks, cs, mw, kH, rail))
     # 0.5 %: the Hertz spring is linearised (dQ/Q0 ~ 1 %: its quadratic term goes to 0
@@ -115,12 +115,12 @@ def test_standing_train_on_elastic_rails_keeps_static_loads():
     s = load("simply-supported-beam", ["event.type='none'"])
     cb = compile_bridge(s)
     from ttb_env.vehicle import build_train
-    m = compile_model(build_train("case-a-double-deck", 1), named_table("worn"), cb.structure,
-                      cb.sensors, 1e-3, rail_offsets=RAILS,
-                      rail_support=RailSupport.from_fastening())
-    assert m.rail_dofs.shape == (4, 4) and m.M.shape[1] == 35 + 16
+    m = build_model(build_train("case-a-double-deck", 1), named_table("worn"), cb.structure,
+                    cb.sensors, 1e-3, rail_offsets=RAILS,
+                    rail_support=RailSupport.from_fastening())
+    assert m.veh.rail_dofs.shape == (4, 4) and m.veh.M.shape[1] == 35 + 16
     st = initial_state(m, 0.0, -200.0)
-    res = simulate(m, st, 50)
+    res = simulate(m, Excitation(), st, 50)
     np.testing.assert_allclose(res.Q[-1], np.broadcast_to(m.Q0[:, None], (4, 2)), rtol=1e-6)
     assert np.abs(st.q).max() < 1e-9
 

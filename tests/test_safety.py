@@ -56,7 +56,7 @@ def test_sliding_mean_and_lowpass():
 
 def _synthetic_run(Q, Y, Q0, cb, head_x, bridge_length=100.0, ws_offsets=None,
                    carbody_offsets=None):
-    from ttb_env.solver.coupled import TrainResult
+    from ttb_env.solver.result import TrainResult
     n_t, n_ws = Q.shape[:2]
     n_c = cb.shape[1]
     return TrainResult(

@@ -95,9 +95,10 @@ def test_thermal_deformation_reaches_the_train():
     s = load("sea-bridge-ship-impact", ["event.type='thermal'", "event.members='piers'",
                                         "event.delta_T_degC=20", "track.irregularity='none'",
                                         "train.n_coaches=1"])
-    _, model, _, _ = compile_train(s)
-    r = model.rails
+    _, model, ex, _, _ = compile_train(s)
+    r = ex.arrays(model)
+    x = r.irr_x0 + r.irr_dx * np.arange(r.irr.shape[0])
     # the rails over pier 3 sit where the static FE solution put the deck
-    z = np.interp(240.0, r["x"], 0.5 * (r["z_left"] + r["z_right"]))
+    z = np.interp(240.0, x, 0.5 * (r.irr[:, 0, 1] + r.irr[:, 1, 1]))
     assert z == pytest.approx(pier_top_rise(38.0, 20.0, s.bridge.pier.alpha_T_1_degC), rel=0.05)
-    assert np.interp(-5.0, r["x"], r["z_left"]) == 0.0
+    assert np.interp(-5.0, x, r.irr[:, 0, 1]) == 0.0

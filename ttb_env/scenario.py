@@ -203,6 +203,10 @@ class TrackSpec:
     wavelength_max_m: float = spec(0.0, lo=0.0, unit="m", doc="longest wavelength (0 = spectrum band)")
     taper_m: float = spec(20.0, lo=0.0, hi=1000.0, unit="m",
                           doc="irregularity fades in over this length ahead of the train")
+    synthesis: str = spec("fft", choices=("fft", "harmonic"),
+                          doc="irregularity synthesis: inverse FFT on the sample's frequency "
+                              "grid (milliseconds per seed), or 1000 harmonics at random "
+                              "frequencies (seconds; the samples of releases before 0.2)")
     components: list[str] = spec(factory=lambda: ["vertical", "alignment", "cross_level", "gauge"],
                                  choices=("vertical", "alignment", "cross_level", "gauge"),
                                  doc="irregularity components applied (gauge: approximate, "

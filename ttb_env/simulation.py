@@ -191,6 +191,7 @@ def irregularity_for(s: Scenario, x_start: float, length: float, components=None
     try:
         irr = generate(spec, x_start, length, seed=s.seed, wavelength_range_m=lam,
                        dx_m=min(0.05, lam[0] / 4), target_std=target or None,
+                       method=tr.synthesis,
                        **({"components": components} if components else {}))
     except ValueError as exc:
         raise ScenarioError(f"track: {exc}") from None
@@ -205,11 +206,43 @@ def irregularity_for(s: Scenario, x_start: float, length: float, components=None
     return irr
 
 
-def compile_train(s: Scenario, solver: str | None = None, progress: bool = False):
-    """Coupled model, initial state and run length (steps) of a train scenario
-    (``progress``: report each build stage on stderr)."""
+def impact_loads(cb: CompiledBridge) -> "ImpactLoads | None":
+    """Unit impact loads on every pier at the scenario's impact height and direction
+    (None when the event is not a vessel impact)."""
+    from .solver.model import ImpactLoads
+
+    s = cb.scenario
+    if cb.impact is None:
+        return None
+    P = np.column_stack([impact_pattern(cb.fe, k, s.event.height_m, s.event.direction)
+                         for k in range(1, len(s.bridge.pier_x_m) + 1)])
+    return ImpactLoads(np.asarray(s.bridge.pier_x_m, float), P, cb.structure.to_generalized(P),
+                       cb.structure.static_residual(P))
+
+
+def thermal_rails(cb: CompiledBridge) -> dict:
+    """The rail deformation of the scenario's thermal event along the bridge:
+    ``x_m`` and ``values`` (n, 2 rails left/right, 2: lateral, vertical), m."""
+    prof = thermal_state(cb)["rail_profiles"]
+    vals = np.stack([np.stack([prof.lateral_left_m, prof.vertical_left_m], -1),
+                     np.stack([prof.lateral_right_m, prof.vertical_right_m], -1)], 1)
+    return {"x_m": np.asarray(prof.x_m, float), "values": vals}
+
+
+def run_length_s(s: Scenario, train_length_m: float) -> float:
+    """Simulated time of a train run: the scenario's duration, or until the tail has
+    left the bridge (plus 10 m)."""
+    x0, V = s.train.start_x_m, s.train.speed_m_s
+    if s.train.until == "duration":
+        return s.solver.duration_s
+    return ((s.bridge.length_m + 10.0) - (x0 - train_length_m)) / V
+
+
+def build_train_model(s: Scenario, solver: str | None = None, progress: bool = False):
+    """The coupled model of a train scenario (bridge, train, contact table, unit loads):
+    ``(CompiledBridge, Model)``; everything per run is in :func:`excitation_for`."""
     from .contact import named_table
-    from .solver.coupled import ImpactSetup, compile_model, initial_state
+    from .solver.model import build_model
     from .vehicle import build_train
 
     with stage(f"bridge model ({solver or s.solver.kind} order)", progress):
@@ -221,44 +254,53 @@ def compile_train(s: Scenario, solver: str | None = None, progress: bool = False
                             "radii need one contact table each (not supported)")
     with stage(f"contact table '{s.contact.profile}'", progress):
         table = named_table(s.contact.profile, r0=radii.pop())
-    L = s.bridge.length_m
-    x0 = s.train.start_x_m
-    # the sample starts at the head's start position (so every wheel starts on level
-    # track, in static equilibrium) and covers every position the head reaches
-    V = s.train.speed_m_s
-    t_run = (s.solver.duration_s if s.train.until == "duration"
-             else ((L + 10.0) - (x0 - train.length)) / V)
-    with stage("track irregularity sample", progress):
-        irr = irregularity_for(s, x0, V * t_run + 50.0, components=tuple(s.track.components))
-    if s.event.type == "thermal":
-        # the statically deformed deck is a deterministic rail irregularity on the bridge
-        prof = thermal_state(cb)["rail_profiles"]
-        if irr is None:
-            from .track import TrackIrregularity
-            x = np.arange(x0, x0 + V * t_run + 50.0, 0.05)
-            z = {c: np.zeros_like(x) for c in ("vertical", "alignment", "cross_level", "gauge")}
-            irr = TrackIrregularity(x, z, {c: np.zeros_like(x) for c in z})
-        irr = irr.with_rail_deformation(prof.x_m, prof.vertical_left_m, prof.vertical_right_m,
-                                        prof.lateral_left_m, prof.lateral_right_m)
-    impact = None
-    if cb.impact is not None:
-        P = cb.loads.patterns
-        impact = ImpactSetup(
-            force=cb.impact, pattern_gen=cb.structure.to_generalized(P),
-            residual=cb.structure.static_residual(P), trigger=s.event.trigger,
-            pier_x=s.bridge.pier_x_m[s.event.pier - 1], start_time_s=s.event.start_time_s)
     tr = s.track
     offs = np.array([[0.0, tr.lateral_offset_m + tr.gauge_m / 2, tr.rail_height_m],
                      [0.0, tr.lateral_offset_m - tr.gauge_m / 2, tr.rail_height_m]])
-    with stage(f"coupled model, {train.n_coaches} coaches (numba compiles on first use)", progress):
-        model = compile_model(train, table, cb.structure, cb.sensors, s.solver.dt_s,
-                              rail_offsets=offs, irregularity=irr, impact=impact,
-                              mu=s.contact.friction, fastsim=s.contact.creep == "fastsim",
-                              tol=s.solver.coupling_tol,
-                              contact_damping=s.contact.normal_damping_Ns_m,
-                              rail_support=s.track.support.build())
-    n_steps = int(math.ceil(t_run / s.solver.dt_s - 1e-9))
-    return cb, model, initial_state(model, V, x0), n_steps
+    with stage(f"coupled model, {train.n_coaches} coaches", progress):
+        model = build_model(train, table, cb.structure, cb.sensors, s.solver.dt_s,
+                            rail_offsets=offs, impact=impact_loads(cb),
+                            thermal=thermal_rails(cb) if s.event.type == "thermal" else None,
+                            mu=s.contact.friction, fastsim=s.contact.creep == "fastsim",
+                            tol=s.solver.coupling_tol,
+                            contact_damping=s.contact.normal_damping_Ns_m,
+                            rail_support=s.track.support.build(), bridge_length_m=s.bridge.length_m)
+    return cb, model
+
+
+def excitation_for(s: Scenario, model, progress: bool = False):
+    """The scenario's excitation on ``model``: its irregularity sample (seeded by
+    ``s.seed``, faded in from the train's start), its impact and thermal state."""
+    from .solver.excitation import Excitation, Impact
+    from .track import TrackIrregularity
+
+    x0, V = s.train.start_x_m, s.train.speed_m_s
+    t_run = run_length_s(s, model.train.length)
+    with stage("track irregularity sample", progress):
+        # the sample starts at the head's start position (so every wheel starts on level
+        # track, in static equilibrium) and covers every position the head reaches
+        irr = irregularity_for(s, x0, V * t_run + 50.0, components=tuple(s.track.components))
+    if s.event.type == "thermal" and irr is None:
+        x = np.arange(x0, x0 + V * t_run + 50.0, 0.05)
+        z = {c: np.zeros_like(x) for c in ("vertical", "alignment", "cross_level", "gauge")}
+        irr = TrackIrregularity(x, z, {c: np.zeros_like(x) for c in z})
+    impact = None
+    e = s.event
+    if e.type in ("barge", "bulb", "csv"):
+        impact = Impact(impact_force(s), e.pier, e.trigger, e.start_time_s)
+    return Excitation(irr, impact, 1.0 if e.type == "thermal" else 0.0)
+
+
+def compile_train(s: Scenario, solver: str | None = None, progress: bool = False):
+    """Model, excitation, initial state and run length (steps) of a train scenario
+    (``progress``: report each build stage on stderr):
+    ``(CompiledBridge, Model, Excitation, State, n_steps)``."""
+    from .solver.state import initial_state
+
+    cb, model = build_train_model(s, solver, progress)
+    ex = excitation_for(s, model, progress)
+    n_steps = int(math.ceil(run_length_s(s, model.train.length) / s.solver.dt_s - 1e-9))
+    return cb, model, ex, initial_state(model, s.train.speed_m_s, s.train.start_x_m), n_steps
 
 
 @dataclass
@@ -282,22 +324,22 @@ def _support_info(sup) -> dict:
 def run_train(s: Scenario, solver: str | None = None, progress: bool = False) -> TrainRun:
     """Run a train over the bridge (``train.enabled = true``)."""
     from .safety import Limits, train_summary
-    from .solver.coupled import simulate
+    from .solver.engine import simulate
 
     if not s.train.enabled:
         raise ScenarioError("train.enabled = false: use run_bridge for a bridge-only run")
     t0 = time.perf_counter()
-    cb, model, state, n_steps = compile_train(s, solver, progress)
+    cb, model, ex, state, n_steps = compile_train(s, solver, progress)
     t_build = time.perf_counter() - t0
-    res = simulate(model, state, n_steps, progress=progress, solver=cb.structure.kind,
-                   bridge_length=s.bridge.length_m)
+    res = simulate(model, ex, state, n_steps, progress=progress)
     sf = s.safety
     limits = Limits(sf.derailment_limit, sf.unloading_limit, sf.axle_force_alpha,
                     sf.carbody_vertical_limit_m_s2, sf.carbody_lateral_limit_m_s2, sf.sperling_limit)
     bridge_peaks = sensor_peaks(res.sensor_names, res.sensor_disp, res.sensor_acc)
     summary = {"scenario": s.name, "solver": cb.structure.kind, "structure": cb.structure.describe(),
                "event": _event_info(s, cb.impact), "build_time_s": t_build,
-               "simulated_time_s": float(res.time_s[-1]), "wall_time_s": time.perf_counter() - t0,
+               "startup_s": t_build, "simulated_time_s": float(res.time_s[-1]),
+               "wall_time_s": res.wall_time_s,
                "bridge": {"sensors": bridge_peaks},
                "train": {"consist": s.train.consist, "n_coaches": model.n_coaches,
                          "speed_kmh": s.train.speed_kmh, "contact_profile": s.contact.profile,
@@ -307,7 +349,7 @@ def run_train(s: Scenario, solver: str | None = None, progress: bool = False) ->
                                       "unconverged_steps": res.unconverged_steps,
                                       "tangent_updates": res.tangent_updates,
                                       "halved_steps": res.halved_steps,
-                                      "tolerance_N": model.tol * float(model.Q0.max())},
+                                      "tolerance_N": model.tol_N},
                          **train_summary(res, limits, sf.filter, sf.approach_margin_m)}}
     summary["train"]["derailment"] = res.derailment
     if res.derailment is not None:

@@ -116,7 +116,8 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                 # (the two differ when the gauge varies): consistent with its patches
                 zc = (1.0 - ws) * z0[k0] + ws * z0[k0 + 1] - z00
                 phc = (1.0 - ws) * phi0[k0] + ws * phi0[k0 + 1] - phi00
-                used1 = np.zeros(2, np.bool_)
+                used0 = False            # patches of the next grid point already matched
+                used1 = False
                 for pass_ in range(2):
                     for p in range(2):
                         kk = k0 if pass_ == 0 else k0 + 1
@@ -129,13 +130,17 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                             qm = -1
                             best = 1e-3
                             for q in range(2):
-                                if tab[k0 + 1, s, q, 0] < 1e9 and not used1[q]:
+                                taken = used0 if q == 0 else used1
+                                if tab[k0 + 1, s, q, 0] < 1e9 and not taken:
                                     dyc = abs(tab[k0 + 1, s, q, 3] - tab[k0, s, p, 3])
                                     if dyc < best:
                                         best = dyc
                                         qm = q
                             if qm >= 0:
-                                used1[qm] = True
+                                if qm == 0:
+                                    used0 = True
+                                else:
+                                    used1 = True
                                 for f in range(N_FIELDS):
                                     buf[f] = (1.0 - ws) * tab[k0, s, p, f] + ws * tab[k0 + 1, s, qm, f]
                                 e = buf[3] - (y0 + ws * dy)
@@ -146,7 +151,7 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                                     buf[f] = tab[k0, s, p, f]
                                 e = buf[3] - y0
                         else:
-                            if used1[p]:
+                            if (used0 if p == 0 else used1):
                                 continue
                             # a patch that starts at the next point fades in
                             weight = ws
@@ -158,20 +163,22 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                         gap = buf[0]
                         delta = buf[1]
                         r = buf[2]
-                        dt = sgn * delta
                         approach = a0[i] + zc - z_rel + (phc - phi_rel) * e - gap
                         cdl = math.cos(delta)
                         dn = approach * cdl
                         if dn <= 0.0:
                             continue
-                        N = weight * buf[4] * dn ** 1.5
+                        # cos is even and sin odd: the track-axis angle's are these
+                        cdt = cdl
+                        sdt = sgn * math.sin(delta)
+                        N = weight * buf[4] * dn * math.sqrt(dn)
                         if c_n > 0.0:
                             # the normal closing velocity of wheel and rail at the patch
                             # (continuous in y: delta, e and r are interpolated), damped
                             # by c_n from the static approach on and less below it, so
                             # the force starts from zero when a patch comes into contact
-                            rate = ((yd_rel + r * phid_rel) * math.sin(dt)
-                                    - (zd_rel + e * phid_rel) * math.cos(dt))
+                            rate = ((yd_rel + r * phid_rel) * sdt
+                                    - (zd_rel + e * phid_rel) * cdt)
                             ramp = min(1.0, (dn / a0[i]) ** 1.5)
                             N = max(0.0, N + weight * c_n * ramp * rate)
                             if N == 0.0:
@@ -182,8 +189,6 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                             c13 = N ** (1.0 / 3.0)
                             a_ = buf[5] * c13
                             b_ = buf[6] * c13
-                            cdt = math.cos(dt)
-                            sdt = math.sin(dt)
                             xi_x = -(r - r0) / r0 - psid * e / V - r * betad / V
                             vy = yd_rel + r * phid_rel - V * psi_rel
                             vz = zd_rel + e * phid_rel
@@ -199,10 +204,8 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                                 eps = _she(Fx, Fy, mu * N)
                                 Fx *= eps
                                 Fy *= eps
-                        sd = math.sin(dt)
-                        cdt = math.cos(dt)
-                        FY = -N * sd + Fy * cdt        # on the wheel, track axes
-                        FZ = N * cdt + Fy * sd
+                        FY = -N * sdt + Fy * cdt       # on the wheel, track axes
+                        FZ = N * cdt + Fy * sdt
                         gen[i, 0] += FY
                         gen[i, 1] += FZ
                         gen[i, 2] += e * FZ + r * FY

@@ -196,7 +196,7 @@ def bandpass(signal: np.ndarray, fs: float, band=(0.4, 10.0), order: int = 4) ->
 
 
 def index_histories(res, filter: str = "none") -> IndexHistories:
-    """The signals the indices judge, from a :class:`~ttb_env.solver.coupled.TrainResult`
+    """The signals the indices judge, from a :class:`~ttb_env.solver.result.TrainResult`
     (processing per index: module docstring)."""
     if filter not in FILTERS:
         raise ValueError(f"safety.filter = {filter!r}: must be one of {', '.join(FILTERS)}")

@@ -8,11 +8,19 @@ Components and the rail convention used throughout the toolkit (left rail at +y)
 so ``cross_level`` is the height of the left rail over the right one and ``gauge`` the
 widening of the track (m).
 
-Samples are drawn by harmonic superposition,
-``z(x) = sum_k sqrt(2 S(w_k) dw) cos(w_k x + phi_k)``, with ``S`` one-sided, the band
-``[2 pi/lam_max, 2 pi/lam_min]`` split into ``n_harmonics`` equal bins, ``w_k`` drawn
-uniformly inside its bin and ``phi_k`` uniform in [0, 2 pi): both random per
-component from independent streams of one seed. Values and exact x-derivatives are
+Samples are sums of harmonics,
+``z(x) = sum_k sqrt(2 S(w_k) dw) cos(w_k x + phi_k)`` with ``S`` one-sided over the band
+``[2 pi/lam_max, 2 pi/lam_min]`` and ``phi_k`` uniform in [0, 2 pi), drawn per component
+from independent streams of one seed, in one of two ways:
+
+- ``method="fft"`` (default): ``w_k`` are the frequencies ``2 pi k / P`` of a period
+  ``P`` at least twice the sample (so it never repeats within it) and the sum is one
+  inverse FFT for the values and one for the exact derivatives: milliseconds per seed;
+- ``method="harmonic"``: the band split into ``n_harmonics`` equal bins, ``w_k`` drawn
+  uniformly inside its bin, the sum evaluated directly (seconds per seed; the samples
+  of the releases before 0.2).
+
+Both have the spectrum's variance in the band. Values and exact x-derivatives are
 tabulated on a fine grid; wheel inputs interpolate them.
 """
 from __future__ import annotations
@@ -84,10 +92,34 @@ def _harmonic_sum(x, amp, w, phi, chunk: int = 256):
     return val, der
 
 
+def _fft_sum(n: int, dx: float, spectrum: Spectrum, comp: str, w_lo: float, w_hi: float,
+             rng: np.random.Generator):
+    """Values and x-derivatives at ``x = dx * arange(n)`` of harmonics on the frequency
+    grid of a period of at least ``2 n dx`` (a power of two in samples)."""
+    n_fft = 1 << int(math.ceil(math.log2(2 * n)))
+    dw = 2 * math.pi / (n_fft * dx)
+    k = np.arange(int(math.ceil(w_lo / dw)), int(math.floor(w_hi / dw)) + 1)
+    k = k[(k > 0) & (k < n_fft // 2)]
+    if k.size < 10:
+        raise ValueError(f"sample of {n * dx:g} m resolves only {k.size} harmonics in the band "
+                         "(give a longer sample or a wider wavelength range)")
+    w = k * dw
+    phi = 2 * math.pi * rng.random(k.size)
+    c = np.zeros(n_fft, complex)
+    c[k] = np.sqrt(2.0 * spectrum(comp, w) * dw) * np.exp(1j * phi)
+    val = np.fft.ifft(c).real[:n] * n_fft
+    c[k] *= 1j * w
+    der = np.fft.ifft(c).real[:n] * n_fft
+    return val, der
+
+
+METHODS = ("fft", "harmonic")
+
+
 def generate(spectrum: Spectrum, x_start_m: float, length_m: float, *, seed: int,
              dx_m: float = 0.05, wavelength_range_m: tuple[float, float] | None = None,
              n_harmonics: int = 1000, target_std: dict[str, float] | None = None,
-             components=COMPONENTS) -> TrackIrregularity:
+             components=COMPONENTS, method: str = "fft") -> TrackIrregularity:
     """Draw an irregularity sample.
 
     Parameters
@@ -103,11 +135,15 @@ def generate(spectrum: Spectrum, x_start_m: float, length_m: float, *, seed: int
     wavelength_range_m : (float, float), optional
         (lam_min, lam_max) in m; defaults to the spectrum's validity band.
     n_harmonics : int
-        Harmonics per component (>= 100).
+        Harmonics per component (>= 100; ``method="harmonic"`` only).
     target_std : dict, optional
         component -> standard deviation (m) the sample is scaled to (e.g. case A:
         ``{"vertical": 5.4e-3, "alignment": 2.8e-3, "cross_level": 1.4e-3 * 1.5}``).
+    method : {"fft", "harmonic"}
+        Synthesis (see the module docstring).
     """
+    if method not in METHODS:
+        raise ValueError(f"method = {method!r}: must be one of {', '.join(METHODS)}")
     lam_min, lam_max = wavelength_range_m or spectrum.wavelength_range_m
     if not 0 < lam_min < lam_max:
         raise ValueError(f"wavelength range ({lam_min}, {lam_max}) m: need 0 < min < max")
@@ -132,10 +168,13 @@ def generate(spectrum: Spectrum, x_start_m: float, length_m: float, *, seed: int
             slopes[comp] = np.zeros(n)
             continue
         rng = np.random.default_rng(ss)
-        w = w_lo + dw * (np.arange(n_harmonics) + rng.random(n_harmonics))
-        phi = 2 * math.pi * rng.random(n_harmonics)
-        amp = np.sqrt(2.0 * spectrum(comp, w) * dw)
-        val, der = _harmonic_sum(x - x_start_m, amp, w, phi)
+        if method == "fft":
+            val, der = _fft_sum(n, dx_m, spectrum, comp, w_lo, w_hi, rng)
+        else:
+            w = w_lo + dw * (np.arange(n_harmonics) + rng.random(n_harmonics))
+            phi = 2 * math.pi * rng.random(n_harmonics)
+            amp = np.sqrt(2.0 * spectrum(comp, w) * dw)
+            val, der = _harmonic_sum(x - x_start_m, amp, w, phi)
         if target_std and comp in target_std:
             scale = target_std[comp] / np.std(val)
             val, der = val * scale, der * scale

@@ -1,0 +1,796 @@
+"""The compiled coupled step (numba): one physics for both structure operators.
+
+Everything a step does to the train, the contact and the modal bridge runs here over
+preallocated arrays; nothing is allocated per step except inside the rare contact
+re-linearisation. The functions take their data as named tuples (built once by
+:mod:`ttb_env.solver.model`, :mod:`~ttb_env.solver.excitation` and
+:mod:`~ttb_env.solver.state`):
+
+- ``veh`` (:class:`VehicleArrays`): vehicle matrices, wheelset maps, contact table and
+  its equilibrium forces;
+- ``mb`` (:class:`ModalArrays`): the modal bridge (Newmark inverses per step level,
+  mode shapes at the rails per deck element as cubic monomials, sensors);
+- ``ex`` (:class:`ExcitationArrays`): rail irregularity on a uniform grid and the impact
+  record;
+- ``st`` (:class:`StateArrays`): the evolving state; ``wk`` (:class:`WorkArrays`): scratch
+  and the tangent cache.
+
+The structure's response at the rails enters the coupling iteration through the
+point displacements ``d = Bu0 + dBu(f)`` and slopes ``Bxu0 + dBxu(f)`` of the rail loads
+``f``: for the modal operator matrix-free (``dBu = B K_eff^-1 B^T f``), for the full
+order through the point compliance ``G = B K_eff^-1 B^T`` formed by sparse solves in
+Python (:mod:`ttb_env.solver.engine`). The iteration, the vehicle Newmark, contact and
+bumpstops are this module's, for both.
+
+Status codes of a step: :data:`OK`, :data:`NOT_CONVERGED` (``max_iter`` reached),
+:data:`DIVERGED` (a vehicle coordinate non-finite or above 1 m / 1 rad),
+:data:`OFF_TABLE` (a wheelset left the contact table), :data:`BRIDGE_DIVERGED`.
+"""
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+from numba import njit
+
+from ..contact.kernel import wheel_rail_forces
+
+OK, NOT_CONVERGED, DIVERGED, OFF_TABLE, BRIDGE_DIVERGED = 0, 1, 2, 3, 4
+MODAL, COMPLIANCE = 0, 1
+
+# scalar state slots (StateArrays.scal)
+T, S, V, T_IMPACT = 0, 1, 2, 3
+# diagnostic counters (StateArrays.count)
+MAX_ITER, UNCONVERGED, STEPS, ITERATIONS, TANGENT_UPDATES, HALVED = range(6)
+# floating-point diagnostics (StateArrays.stat)
+MAX_RESIDUAL = 0
+
+
+class VehicleArrays(NamedTuple):
+    M: np.ndarray              # (n_c, nd, nd)
+    K: np.ndarray
+    C: np.ndarray
+    K_eff: np.ndarray          # (n_lev, n_c, nd, nd) per step level dt / 2^level
+    dts: np.ndarray            # (n_lev,) step of each level
+    bump_rows: np.ndarray      # (n_c, n_bump, nd)
+    bump_par: np.ndarray       # (n_c, 3): gap, travel, k
+    ws_coach: np.ndarray       # (n_ws,)
+    ws_dofs: np.ndarray        # (n_ws, 5)
+    contact_dofs: np.ndarray   # (n_ws, 5 or 9): the wheelset's and its rail dofs
+    rail_dofs: np.ndarray      # (n_ws, 4) or (n_ws, 0)
+    sup_k: np.ndarray          # (2,) rail support stiffness lateral, vertical (elastic)
+    sup_c: np.ndarray          # (2,)
+    bounded: np.ndarray        # (n_c, nd) bool
+    ws_offsets: np.ndarray     # (n_ws,)
+    head_coach_x: float        # the first car body's centre behind the head
+    carbody_x: np.ndarray      # (n_c, 2)
+    Q0: np.ndarray             # (n_ws,)
+    a0: np.ndarray             # (n_ws,)
+    gen0: np.ndarray           # (2, n_ws, 5) standing, rolling
+    rl0: np.ndarray            # (2, n_ws, 2, 2)
+    tab: np.ndarray            # packed contact table
+    z0: np.ndarray
+    phi0: np.ndarray
+    y_start: float
+    dy: float
+    r0: float
+    e0: float
+    G: float
+    mu: float
+    v_min: float
+    fastsim: bool
+    contact_damping: float
+    gamma: float
+    beta: float
+    tol: float
+    max_iter: int
+
+
+class ModalArrays(NamedTuple):
+    M: np.ndarray              # (n, n)
+    C: np.ndarray
+    Kinv: np.ndarray           # (n_lev, n, n) bridge Newmark effective inverse per level
+    dts: np.ndarray            # (n_lev,)
+    elem_x0: np.ndarray        # (ne,) deck element start, sorted
+    elem_L: np.ndarray         # (ne,)
+    x_end: float
+    P: np.ndarray              # (ne, 2 rails, 4 powers, 2 comps, n) mode shapes at the rails
+    R: np.ndarray              # (ne, 2, 4, 2, n_piers) impact static residual at the rails
+    pattern: np.ndarray        # (n, n_piers) generalised unit impact loads
+    O: np.ndarray              # (3 n_s, n) sensor observation
+    O_res: np.ndarray          # (3 n_s, n_piers) sensors' share of the static residual
+
+
+class ExcitationArrays(NamedTuple):
+    irr: np.ndarray            # (n_x, 2 rails, 2: lateral, vertical) rail irregularity (m)
+    irr_slope: np.ndarray      # its x-derivative
+    irr_x0: float
+    irr_dx: float
+    imp_t: np.ndarray          # (k,) impact record times from first contact (s)
+    imp_F: np.ndarray          # (k,) force (N); empty: no impact
+    pier: int                  # index of the pier hit
+    trigger: int               # 0 at time onset_s, 1 when the head coach passes onset_x_m
+    onset_s: float
+    onset_x_m: float
+
+
+class StateArrays(NamedTuple):
+    scal: np.ndarray           # t, s, V, t_impact (nan before the impact)
+    q: np.ndarray              # (n_c, nd)
+    v: np.ndarray
+    a: np.ndarray
+    ub: np.ndarray             # (n,) bridge
+    vb: np.ndarray
+    ab: np.ndarray
+    rail_force: np.ndarray     # (n_ws, 2, 2) load on the deck under each wheel
+    contact_force: np.ndarray  # (n_ws, 2, 2) wheel-rail forces on the rails
+    count: np.ndarray          # int64 counters
+    stat: np.ndarray           # float diagnostics
+
+
+class WorkArrays(NamedTuple):
+    x: np.ndarray              # (n_ws,)
+    base_d: np.ndarray         # (n_ws, 2, 2)
+    base_v: np.ndarray
+    psi: np.ndarray
+    on: np.ndarray             # (n_ws,) wheelsets on the deck
+    elem: np.ndarray           # (n_ws,) their deck element
+    sloc: np.ndarray           # (n_ws,) local coordinate in it
+    B: np.ndarray              # (4 n_ws, n) point operator (modal)
+    Bx: np.ndarray
+    Bu0: np.ndarray            # (4 n_ws,) point displacement without the rail loads
+    Bxu0: np.ndarray
+    Bvc: np.ndarray            # point velocity's constant part
+    Bu: np.ndarray
+    Bxu: np.ndarray
+    G: np.ndarray              # (4 n_ws)^2 point compliance, row-major (full order)
+    Gx: np.ndarray             # its x-derivative rows
+    resid: np.ndarray          # (4 n_ws,) impact static residual at the points
+    fvec: np.ndarray           # (4 n_ws,) rail loads at the points
+    hist: np.ndarray           # (n,) bridge
+    u_free: np.ndarray
+    du: np.ndarray
+    g: np.ndarray
+    vconst: np.ndarray
+    q1: np.ndarray             # (n_c, nd)
+    v1: np.ndarray
+    a1: np.ndarray
+    a_h: np.ndarray
+    v_h: np.ndarray
+    r_hist: np.ndarray
+    F: np.ndarray
+    R: np.ndarray
+    dq: np.ndarray
+    qw: np.ndarray             # (n_ws, 5)
+    vw: np.ndarray
+    gen: np.ndarray
+    d: np.ndarray              # (n_ws, 2, 2) rail heads, deck + irregularity (+ rail)
+    dv: np.ndarray
+    d_rail: np.ndarray         # (n_ws, 2, 2) deck + irregularity
+    v_rail: np.ndarray
+    wheel: np.ndarray          # (n_ws, 2, 4)
+    rl: np.ndarray             # (n_ws, 2, 2)
+    load: np.ndarray
+    rail_force: np.ndarray
+    contact: np.ndarray
+    status: np.ndarray         # (n_ws,) int64
+    Kinv: np.ndarray           # (n_lev, n_c, nd, nd) equilibrium tangent per level
+    Kinv_key: np.ndarray       # (n_lev, 2): speed key (0.1 m/s) and creep flag; nan = none
+    Kinv_it: np.ndarray        # (n_lev, n_c, nd, nd) re-linearised tangents per coach
+    use_it: np.ndarray         # (n_lev, n_c) bool: the coach iterates on its Kinv_it
+    Kinv_prev: np.ndarray
+    fbump: np.ndarray          # (n_c, n_bump)
+    out_int: np.ndarray        # (2,) iterations, failing wheelset
+    out_f: np.ndarray          # (2,) impact amplitude, last force residual
+
+
+# ----------------------------------------------------------------------- helpers
+@njit(cache=True)
+def advance_train(scal, accel, dt, ws_offsets, x):
+    """Kinematics of the step: new speed, mean speed, time and head position; wheel
+    positions ``x``. Returns ``(V1, Vm, t1, s1)``."""
+    V0 = scal[V]
+    V1 = max(V0 + accel * dt, 0.0)
+    Vm = 0.5 * (V0 + V1)
+    t1 = scal[T] + dt
+    s1 = scal[S] + Vm * dt
+    for i in range(x.size):
+        x[i] = s1 + ws_offsets[i]
+    return V1, Vm, t1, s1
+
+
+@njit(cache=True)
+def rails_at(ex, x, V1, d, dv, psi):
+    """Rail irregularity at the wheels: displacement, time rate (n_ws, 2, 2) and the
+    track yaw (n_ws,); zero outside the sample (linear interpolation on its grid)."""
+    n_x = ex.irr.shape[0]
+    for i in range(x.size):
+        for s in range(2):
+            for c in range(2):
+                d[i, s, c] = 0.0
+                dv[i, s, c] = 0.0
+        psi[i] = 0.0
+        if n_x < 2:
+            continue
+        f = (x[i] - ex.irr_x0) / ex.irr_dx
+        k = int(math.floor(f))
+        if k < 0 or k > n_x - 1 or (k == n_x - 1 and f > k):
+            continue
+        if k == n_x - 1:
+            k, w = n_x - 2, 1.0
+        else:
+            w = f - k
+        for s in range(2):
+            for c in range(2):
+                d[i, s, c] = (1.0 - w) * ex.irr[k, s, c] + w * ex.irr[k + 1, s, c]
+                dv[i, s, c] = (1.0 - w) * ex.irr_slope[k, s, c] + w * ex.irr_slope[k + 1, s, c]
+        psi[i] = 0.5 * (dv[i, 0, 0] + dv[i, 1, 0])
+        for s in range(2):
+            for c in range(2):
+                dv[i, s, c] *= V1
+
+
+@njit(cache=True)
+def impact_amplitude(ex, scal, t1, s1, Vm, head_coach_x):
+    """The impact force (N) at the end of the step; sets the impact time in ``scal``
+    when the trigger fires (by time, or when the head coach passes the pier)."""
+    if ex.imp_F.size == 0:
+        return 0.0
+    if math.isnan(scal[T_IMPACT]):
+        if ex.trigger == 1:
+            xc = s1 + head_coach_x
+            if xc >= ex.onset_x_m:
+                scal[T_IMPACT] = t1 - (xc - ex.onset_x_m) / max(Vm, 1e-9)
+        else:
+            scal[T_IMPACT] = ex.onset_s
+    if math.isnan(scal[T_IMPACT]):
+        return 0.0
+    tau = t1 - scal[T_IMPACT]
+    tt = ex.imp_t
+    if tau < tt[0] or tau > tt[-1]:
+        return 0.0
+    k = np.searchsorted(tt, tau, side="right") - 1
+    if k >= tt.size - 1:
+        return ex.imp_F[-1]
+    w = (tau - tt[k]) / (tt[k + 1] - tt[k])
+    return (1.0 - w) * ex.imp_F[k] + w * ex.imp_F[k + 1]
+
+
+@njit(cache=True)
+def locate_on_deck(x, elem_x0, elem_L, x_end, on, elem, sloc):
+    """Wheelsets on the deck, their element and local coordinate; returns how many."""
+    n_on = 0
+    ne = elem_x0.size
+    for i in range(x.size):
+        if x[i] < elem_x0[0] or x[i] > x_end:
+            continue
+        xi = min(max(x[i], elem_x0[0]), x_end)
+        e = np.searchsorted(elem_x0, xi, side="right") - 1
+        e = min(max(e, 0), ne - 1)
+        on[n_on] = i
+        elem[n_on] = e
+        sloc[n_on] = min(max((xi - elem_x0[e]) / elem_L[e], 0.0), 1.0)
+        n_on += 1
+    return n_on
+
+
+@njit(cache=True)
+def bumpstop(dd, gap, travel, k_max):
+    s = max(abs(dd) - gap, 0.0)
+    p = min(s, travel)
+    f = k_max * (p * p / (2.0 * travel) + (s - p))
+    return f if dd >= 0.0 else -f
+
+
+@njit(cache=True)
+def contact_forces(veh, q, v, d_rail, v_rail, psi, V1, wk, F):
+    """Wheel-rail forces for the vehicle state ``q, v`` over rails moving with
+    ``d_rail, v_rail`` (plus the elastic rail deflection from the vehicle state). Fills
+    ``wk.wheel``, ``wk.rl``, ``wk.status`` and the deviation from equilibrium of the
+    contact forces on the vehicle (and rail) dofs ``F``."""
+    n_ws = veh.ws_coach.size
+    n_r = veh.rail_dofs.shape[1]
+    for w in range(n_ws):
+        c = veh.ws_coach[w]
+        for k in range(5):
+            wk.qw[w, k] = q[c, veh.ws_dofs[w, k]]
+            wk.vw[w, k] = v[c, veh.ws_dofs[w, k]]
+        for s in range(2):
+            for j in range(2):
+                wk.d[w, s, j] = d_rail[w, s, j]
+                wk.dv[w, s, j] = v_rail[w, s, j]
+                if n_r:
+                    wk.d[w, s, j] += q[c, veh.rail_dofs[w, 2 * s + j]]
+                    wk.dv[w, s, j] += v[c, veh.rail_dofs[w, 2 * s + j]]
+    wheel_rail_forces(veh.tab, veh.z0, veh.phi0, veh.y_start, veh.dy, veh.r0, veh.a0, veh.e0,
+                      wk.qw, wk.vw, wk.d, wk.dv, psi, V1, veh.G, veh.mu, veh.v_min,
+                      veh.fastsim, 20, veh.contact_damping, wk.gen, wk.wheel, wk.rl, wk.status)
+    ref = 1 if V1 >= veh.v_min else 0
+    F[:] = 0.0
+    for w in range(n_ws):
+        c = veh.ws_coach[w]
+        for k in range(5):
+            F[c, veh.ws_dofs[w, k]] = wk.gen[w, k] - veh.gen0[ref, w, k]
+        if n_r:
+            for s in range(2):
+                for j in range(2):
+                    F[c, veh.rail_dofs[w, 2 * s + j]] = wk.rl[w, s, j] - veh.rl0[ref, w, s, j]
+
+
+@njit(cache=True)
+def tangent_inverse(veh, level, coaches, q, v, d_rail, v_rail, psi, V1, out):
+    """Inverse effective matrices ``out[c]`` (nd, nd) of the coaches with
+    ``coaches[c]``: suspension (and rail support) plus the contact linearised by
+    central differences of the kernel about ``q, v`` over the given rails, at the step
+    of ``level``. The kernel is called on those coaches' wheelsets only."""
+    n_ws = veh.ws_coach.size
+    dofs = veh.contact_dofs
+    m = dofs.shape[1]
+    sel = np.zeros(n_ws, np.int64)
+    k_ = 0
+    for w in range(n_ws):
+        if coaches[veh.ws_coach[w]]:
+            sel[k_] = w
+            k_ += 1
+    ns = k_
+    if ns == 0:
+        return
+    qw = np.zeros((ns, 5))
+    vw = np.zeros((ns, 5))
+    d = np.zeros((ns, 2, 2))
+    dv = np.zeros((ns, 2, 2))
+    ps = np.zeros(ns)
+    a0 = np.zeros(ns)
+    for i in range(ns):
+        w = sel[i]
+        c = veh.ws_coach[w]
+        for k in range(5):
+            qw[i, k] = q[c, veh.ws_dofs[w, k]]
+            vw[i, k] = v[c, veh.ws_dofs[w, k]]
+        for s in range(2):
+            for j in range(2):
+                d[i, s, j] = d_rail[w, s, j]
+                dv[i, s, j] = v_rail[w, s, j]
+                if m > 5:
+                    d[i, s, j] += q[c, veh.rail_dofs[w, 2 * s + j]]
+                    dv[i, s, j] += v[c, veh.rail_dofs[w, 2 * s + j]]
+        ps[i] = psi[w]
+        a0[i] = veh.a0[sel[i]]
+    gen = np.zeros((2, ns, 5))
+    wheel = np.zeros((ns, 2, 4))
+    rl = np.zeros((2, ns, 2, 2))
+    status = np.zeros(ns, np.int64)
+    # the iteration moves q and v together (v1 = c1 q1 + const, Newmark): difference
+    # the kernel along that direction, dF/dq + c1 dF/dv in one central difference
+    c1 = veh.gamma / (veh.beta * veh.dts[level])
+    h = 1e-6
+    J = np.zeros((ns, m, m))
+    for k in range(m):
+        for sg in range(2):
+            sign = 1.0 if sg == 0 else -1.0
+            # perturb contact dof k of every selected wheelset (they are independent)
+            for i in range(ns):
+                if k < 5:
+                    qw[i, k] += sign * h
+                    vw[i, k] += sign * c1 * h
+                else:
+                    sd, jd = (k - 5) // 2, (k - 5) % 2
+                    d[i, sd, jd] += sign * h
+                    dv[i, sd, jd] += sign * c1 * h
+            wheel_rail_forces(veh.tab, veh.z0, veh.phi0, veh.y_start, veh.dy, veh.r0, a0,
+                              veh.e0, qw, vw, d, dv, ps, V1, veh.G, veh.mu, veh.v_min,
+                              veh.fastsim, 20, veh.contact_damping, gen[sg], wheel, rl[sg],
+                              status)
+            for i in range(ns):
+                if k < 5:
+                    qw[i, k] -= sign * h
+                    vw[i, k] -= sign * c1 * h
+                else:
+                    sd, jd = (k - 5) // 2, (k - 5) % 2
+                    d[i, sd, jd] -= sign * h
+                    dv[i, sd, jd] -= sign * c1 * h
+        for i in range(ns):
+            for r in range(m):
+                if r < 5:
+                    J[i, r, k] = (gen[0, i, r] - gen[1, i, r]) / (2.0 * h)
+                else:
+                    sr, jr = (r - 5) // 2, (r - 5) % 2
+                    J[i, r, k] = (rl[0, i, sr, jr] - rl[1, i, sr, jr]) / (2.0 * h)
+    for c in range(veh.M.shape[0]):
+        if not coaches[c]:
+            continue
+        Keff = veh.K_eff[level, c].copy()
+        for i in range(ns):
+            w = sel[i]
+            if veh.ws_coach[w] != c:
+                continue
+            for r in range(m):
+                for j in range(m):
+                    Keff[dofs[w, r], dofs[w, j]] -= J[i, r, j]
+        out[c] = np.linalg.inv(Keff)
+
+
+@njit(cache=True)
+def equilibrium_tangent(veh, level, V1, wk):
+    """The cached equilibrium tangent of this level for speed ``V1`` (rebuilt when the
+    speed changes by 0.1 m/s or crosses ``v_min``, where the creep forces switch on);
+    returns whether it was rebuilt."""
+    key = round(V1, 1)
+    creep = 1.0 if V1 >= veh.v_min else 0.0
+    if wk.Kinv_key[level, 0] == key and wk.Kinv_key[level, 1] == creep:
+        return False
+    z = np.zeros_like(wk.q1)
+    zb = np.zeros_like(wk.base_d)
+    every = np.ones(veh.M.shape[0], np.bool_)
+    tangent_inverse(veh, level, every, z, z, zb, zb, np.zeros_like(wk.psi), V1, wk.Kinv[level])
+    wk.Kinv_key[level, 0] = key
+    wk.Kinv_key[level, 1] = creep
+    wk.use_it[level, :] = False
+    return True
+
+
+# ------------------------------------------------------------ the iteration
+@njit(cache=True)
+def _point_response(mode, mb, level, n_pts, wk):
+    """Point displacements ``wk.Bu`` and slopes ``wk.Bxu`` under the rail loads
+    ``wk.fvec``: modal (matrix-free, also the modal increment ``wk.du``) or through the
+    point compliance."""
+    f = wk.fvec[:n_pts]
+    if mode == MODAL:
+        B = wk.B[:n_pts]
+        Bx = wk.Bx[:n_pts]
+        wk.g[:] = np.dot(f, B)
+        wk.du[:] = np.dot(mb.Kinv[level], wk.g)
+        wk.Bu[:n_pts] = wk.Bu0[:n_pts] + np.dot(B, wk.du)
+        wk.Bxu[:n_pts] = wk.Bxu0[:n_pts] + np.dot(Bx, wk.du)
+    else:
+        G = wk.G[:n_pts * n_pts].reshape((n_pts, n_pts))
+        Gx = wk.Gx[:n_pts * n_pts].reshape((n_pts, n_pts))
+        wk.Bu[:n_pts] = wk.Bu0[:n_pts] + np.dot(G, f)
+        wk.Bxu[:n_pts] = wk.Bxu0[:n_pts] + np.dot(Gx, f)
+
+
+@njit(cache=True)
+def _vehicle_rates(q1, q, v, a, a_h, c0, dt, g_, a1, v1):
+    """Newmark acceleration and velocity of the vehicles at t + dt for ``q1``."""
+    n_c, nd = q.shape
+    for c in range(n_c):
+        for k in range(nd):
+            a1[c, k] = c0 * q1[c, k] + a_h[c, k]
+            v1[c, k] = v[c, k] + dt * ((1.0 - g_) * a[c, k] + g_ * a1[c, k])
+
+
+@njit(cache=True)
+def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge):
+    """The coupling iteration of one step (see :mod:`ttb_env.solver.engine`); leaves the
+    vehicle iterate in ``wk.q1, v1, a1`` and the forces in ``wk.rail_force``,
+    ``wk.contact``, ``wk.wheel``. Returns a status code; ``wk.out_int`` holds the
+    iteration count and the failing wheelset.
+
+    Each coach takes a modified-Newton update on its tangent: the equilibrium one, or,
+    where its forces stop contracting (a wheel on its flange or lifting), the contact
+    re-linearised at the current iterate for that coach alone."""
+    dt = veh.dts[level]
+    g_, b_ = veh.gamma, veh.beta
+    c0 = 1.0 / (b_ * dt * dt)
+    q, v, a = st.q, st.v, st.a
+    n_c, nd = q.shape
+    n_ws = veh.ws_coach.size
+    n_pts = 4 * n_on
+    n_r = veh.rail_dofs.shape[1]
+    # Newmark rates of the vehicles are linear in q1: the history part at q1 = 0
+    for c in range(n_c):
+        for k in range(nd):
+            wk.a_h[c, k] = -c0 * (q[c, k] + dt * v[c, k]) - (0.5 / b_ - 1.0) * a[c, k]
+            wk.v_h[c, k] = v[c, k] + dt * ((1.0 - g_) * a[c, k] + g_ * wk.a_h[c, k])
+            wk.q1[c, k] = q[c, k] + dt * v[c, k] + 0.5 * dt * dt * a[c, k]
+        wk.r_hist[c] = np.dot(veh.M[c], wk.a_h[c]) + np.dot(veh.C[c], wk.v_h[c])
+    _vehicle_rates(wk.q1, q, v, a, wk.a_h, c0, dt, g_, wk.a1, wk.v1)
+    wk.rail_force[:] = st.rail_force
+    wk.contact[:] = st.contact_force
+    Kinv = wk.Kinv[level]
+    # True: the coach iterates on its re-linearised tangent. At the run's step a coach
+    # keeps the last one from step to step (the contact state changes little over a
+    # step, so it stays a better tangent than equilibrium while a wheel is on its
+    # flange); at the finer steps of a halved step each step starts from equilibrium.
+    use = wk.use_it[level]
+    Kit = wk.Kinv_it[level]
+    if level > 0:
+        use[:] = False
+    use_prev = np.zeros(n_c, np.bool_)
+    redo = np.zeros(n_c, np.bool_)
+    dFc = np.zeros(n_c)
+    tol_N = veh.tol * veh.Q0.max()
+    ref = 1 if V1 >= veh.v_min else 0
+    dF = np.inf
+    dF_prev = np.inf
+    last_tangent = 0
+    relinearise = True
+    omega = 1.0
+    status = NOT_CONVERGED
+    it = 0
+    wk.out_int[1] = -1
+    for it in range(1, veh.max_iter + 1):
+        omega_used = omega
+        # the structure under the current rail loads, and the rails' motion
+        for p in range(n_on):
+            w = wk.on[p]
+            for s in range(2):
+                for j in range(2):
+                    wk.fvec[4 * p + 2 * s + j] = wk.rail_force[w, s, j]
+        if n_on:
+            _point_response(mode, mb, level, n_pts, wk)
+        wk.d_rail[:] = wk.base_d
+        wk.v_rail[:] = wk.base_v
+        for p in range(n_on):
+            w = wk.on[p]
+            for s in range(2):
+                for j in range(2):
+                    i = 4 * p + 2 * s + j
+                    wk.d_rail[w, s, j] += wk.Bu[i] + wk.resid[i]
+                    wk.v_rail[w, s, j] += c1_bridge * wk.Bu[i] + wk.Bvc[i] + V1 * wk.Bxu[i]
+        contact_forces(veh, wk.q1, wk.v1, wk.d_rail, wk.v_rail, wk.psi, V1, wk, wk.F)
+        for w in range(n_ws):
+            if wk.status[w]:
+                wk.out_int[0] = it
+                wk.out_int[1] = w
+                return OFF_TABLE
+        if veh.bump_rows.shape[1]:
+            for c in range(n_c):
+                for b in range(veh.bump_rows.shape[1]):
+                    rel = np.dot(veh.bump_rows[c, b], wk.q1[c])
+                    fb = bumpstop(rel, veh.bump_par[c, 0], veh.bump_par[c, 1], veh.bump_par[c, 2])
+                    for k in range(nd):
+                        wk.F[c, k] -= veh.bump_rows[c, b, k] * fb
+        # M a1 + C v1 + K q1 - F, with the Newmark rates linear in q1
+        for c in range(n_c):
+            wk.R[c] = np.dot(veh.K_eff[level, c], wk.q1[c])
+            for k in range(nd):
+                wk.R[c, k] += wk.r_hist[c, k] - wk.F[c, k]
+            wk.dq[c] = np.dot(Kit[c] if use[c] else Kinv[c], wk.R[c])
+            for k in range(nd):
+                wk.q1[c, k] -= omega * wk.dq[c, k]
+        _vehicle_rates(wk.q1, q, v, a, wk.a_h, c0, dt, g_, wk.a1, wk.v1)
+        for c in range(n_c):
+            for k in range(nd):
+                x_ = wk.q1[c, k]
+                if not math.isfinite(x_) or (veh.bounded[c, k] and abs(x_) > 1.0):
+                    wk.out_int[0] = it
+                    return DIVERGED
+        dFc[:] = 0.0
+        for w in range(n_ws):
+            c = veh.ws_coach[w]
+            for s in range(2):
+                for j in range(2):
+                    dFc[c] = max(dFc[c], abs(wk.rl[w, s, j] - wk.contact[w, s, j]))
+                    wk.contact[w, s, j] = wk.rl[w, s, j]
+                    if n_r == 0:
+                        wk.rail_force[w, s, j] = wk.rl[w, s, j]
+                    else:
+                        # the deck carries the pad forces: static share plus the
+                        # support's response
+                        r = veh.rail_dofs[w, 2 * s + j]
+                        ld = (veh.rl0[ref, w, s, j] + veh.sup_k[j] * wk.q1[c, r]
+                              + veh.sup_c[j] * wk.v1[c, r])
+                        dFc[c] = max(dFc[c], abs(ld - wk.rail_force[w, s, j]))
+                        wk.rail_force[w, s, j] = ld
+        dF = dFc.max()
+        # a damped update changes the forces by omega of the full correction
+        if dF < tol_N * omega_used:
+            status = OK
+            break
+        if dF > dF_prev:
+            # growing: the iterates jump across a contact-point change; damp the update
+            omega = max(0.5 * omega, 1.0 / 16.0)
+        else:
+            omega = min(1.0, 1.5 * omega)
+        if last_tangent and it == last_tangent + 1 and dF > dF_prev:
+            # the re-linearised tangents made it worse (the iterate sits where a contact
+            # patch emerges): back to the previous ones for the rest of the step
+            for c in range(n_c):
+                if redo[c]:
+                    if use_prev[c]:
+                        Kit[c] = wk.Kinv_prev[c]
+                    use[c] = use_prev[c]
+            relinearise = False
+        elif relinearise and it - last_tangent >= 2 and dF > 0.5 * dF_prev:
+            # not contracting: a wheel is on its flange or lifting, far from the
+            # equilibrium tangent; re-linearise the contact of the coaches that have
+            # not converged, at the current iterate
+            for c in range(n_c):
+                redo[c] = dFc[c] >= tol_N * omega_used
+                if redo[c]:
+                    use_prev[c] = use[c]
+                    if use[c]:
+                        wk.Kinv_prev[c] = Kit[c]
+                    use[c] = True
+            tangent_inverse(veh, level, redo, wk.q1, wk.v1, wk.d_rail, wk.v_rail, wk.psi, V1,
+                            Kit)
+            last_tangent = it
+            st.count[TANGENT_UPDATES] += 1
+        dF_prev = dF
+    wk.out_int[0] = it
+    wk.out_f[1] = dF
+    return status
+
+
+@njit(cache=True)
+def commit_vehicles(veh, st, wk, it, t1, s1, V1):
+    """Take the iterate as the state at the end of the step."""
+    st.q[:] = wk.q1
+    st.v[:] = wk.v1
+    st.a[:] = wk.a1
+    st.rail_force[:] = wk.rail_force
+    st.contact_force[:] = wk.contact
+    st.scal[T] = t1
+    st.scal[S] = s1
+    st.scal[V] = V1
+    st.count[MAX_ITER] = max(st.count[MAX_ITER], it)
+    st.count[STEPS] += 1
+    st.count[ITERATIONS] += it
+    st.stat[MAX_RESIDUAL] = max(st.stat[MAX_RESIDUAL], wk.out_f[1])
+
+
+@njit(cache=True)
+def record(veh, st, wk, sens_d, sens_a, amp, it, row, rec_tsv, rec_Q, rec_Y, rec_cb, rec_yw,
+           rec_sd, rec_sa, rec_imp, rec_it):
+    """Write the step's outputs into row ``row`` of the records."""
+    rec_tsv[row, 0] = st.scal[T]
+    rec_tsv[row, 1] = st.scal[S]
+    rec_tsv[row, 2] = st.scal[V]
+    n_ws = veh.ws_coach.size
+    for w in range(n_ws):
+        for s in range(2):
+            rec_Q[row, w, s] = wk.wheel[w, s, 0]
+            rec_Y[row, w, s] = wk.wheel[w, s, 1]
+        rec_yw[row, w] = wk.qw[w, 0] - 0.5 * (wk.d[w, 0, 0] + wk.d[w, 1, 0])
+    acc = st.a
+    for c in range(acc.shape[0]):
+        for p in range(2):
+            xs = veh.carbody_x[c, p]
+            rec_cb[row, c, p, 0] = acc[c, 0] + acc[c, 4] * xs       # y'' + x psi''
+            rec_cb[row, c, p, 1] = acc[c, 1] - acc[c, 3] * xs       # z'' - x theta''
+    rec_sd[row] = sens_d
+    rec_sa[row] = sens_a
+    rec_imp[row] = amp
+    rec_it[row] = it
+
+
+# ------------------------------------------------------------- modal steps
+@njit(cache=True)
+def modal_prepare(veh, mb, ex, st, wk, level, accel):
+    """Kinematics, rails, impact and the modal bridge's free response at the points for
+    one step; returns ``(n_on, V1, t1, s1, amp, c1_bridge)``."""
+    dt = veh.dts[level]
+    V1, Vm, t1, s1 = advance_train(st.scal, accel, dt, veh.ws_offsets, wk.x)
+    rails_at(ex, wk.x, V1, wk.base_d, wk.base_v, wk.psi)
+    amp = impact_amplitude(ex, st.scal, t1, s1, Vm, veh.head_coach_x)
+    wk.out_f[0] = amp
+    n_on = locate_on_deck(wk.x, mb.elem_x0, mb.elem_L, mb.x_end, wk.on, wk.elem, wk.sloc)
+    n = mb.M.shape[0]
+    # bridge Newmark (average acceleration): history, free response, velocity constant
+    gb, bb = 0.5, 0.25
+    c0 = 1.0 / (bb * dt * dt)
+    c1 = gb / (bb * dt)
+    u, vv, aa = st.ub, st.vb, st.ab
+    wk.hist[:] = (np.dot(mb.M, c0 * u + vv / (bb * dt) + (0.5 / bb - 1.0) * aa)
+                  + np.dot(mb.C, c1 * u + (gb / bb - 1.0) * vv + dt * (0.5 * gb / bb - 1.0) * aa))
+    if amp != 0.0:
+        for i in range(n):
+            wk.hist[i] += mb.pattern[i, ex.pier] * amp
+    wk.u_free[:] = np.dot(mb.Kinv[level], wk.hist)
+    wk.vconst[:] = (1.0 - gb / bb) * vv + dt * (1.0 - 0.5 * gb / bb) * aa - c1 * u
+    # mode shapes at the rails of the wheelsets on the deck (cubic in the local s)
+    P = mb.P
+    for p in range(n_on):
+        e = wk.elem[p]
+        sl = wk.sloc[p]
+        L = mb.elem_L[e]
+        s2 = sl * sl
+        s3 = s2 * sl
+        for s in range(2):
+            for j in range(2):
+                i = 4 * p + 2 * s + j
+                P0, P1, P2, P3 = P[e, s, 0, j], P[e, s, 1, j], P[e, s, 2, j], P[e, s, 3, j]
+                Bi = wk.B[i]
+                Bxi = wk.Bx[i]
+                for m in range(n):
+                    Bi[m] = P0[m] + sl * P1[m] + s2 * P2[m] + s3 * P3[m]
+                    Bxi[m] = (P1[m] + 2.0 * sl * P2[m] + 3.0 * s2 * P3[m]) / L
+                r = 0.0
+                if amp != 0.0 and mb.R.shape[4]:
+                    k = ex.pier
+                    r = (mb.R[e, s, 0, j, k] + sl * mb.R[e, s, 1, j, k] + s2 * mb.R[e, s, 2, j, k]
+                         + s3 * mb.R[e, s, 3, j, k]) * amp
+                wk.resid[i] = r
+    n_pts = 4 * n_on
+    if n_on:
+        wk.Bu0[:n_pts] = np.dot(wk.B[:n_pts], wk.u_free)
+        wk.Bxu0[:n_pts] = np.dot(wk.Bx[:n_pts], wk.u_free)
+        wk.Bvc[:n_pts] = np.dot(wk.B[:n_pts], wk.vconst)
+    return n_on, V1, t1, s1, amp, c1
+
+
+@njit(cache=True)
+def modal_commit(mb, ex, st, wk, level, n_on, t1, amp, sens_d, sens_a):
+    """The bridge at the end of the step (the trial under the last iteration's loads)
+    and the sensors."""
+    dt = mb.dts[level]
+    gb, bb = 0.5, 0.25
+    c0 = 1.0 / (bb * dt * dt)
+    n_pts = 4 * n_on
+    if n_on:
+        wk.g[:] = np.dot(wk.fvec[:n_pts], wk.B[:n_pts])
+        wk.du[:] = np.dot(mb.Kinv[level], wk.g)
+        u1 = wk.u_free + wk.du
+    else:
+        u1 = wk.u_free.copy()
+    a1 = c0 * (u1 - st.ub) - st.vb / (bb * dt) - (0.5 / bb - 1.0) * st.ab
+    v1 = st.vb + dt * ((1.0 - gb) * st.ab + gb * a1)
+    for i in range(u1.size):
+        if not (math.isfinite(u1[i]) and math.isfinite(v1[i])):
+            return BRIDGE_DIVERGED
+    st.ub[:] = u1
+    st.vb[:] = v1
+    st.ab[:] = a1
+    if mb.O.shape[0]:
+        sens_d[:] = np.dot(mb.O, u1)
+        if amp != 0.0 and mb.O_res.shape[1]:
+            sens_d[:] += mb.O_res[:, ex.pier] * amp
+        sens_a[:] = np.dot(mb.O, a1)
+    return OK
+
+
+@njit(cache=True)
+def modal_step(veh, mb, ex, st, wk, level, accel, commit_unconverged, sens_d, sens_a):
+    """One step of the modal operator at ``level``: committed when converged (or when
+    ``commit_unconverged``); the state is left as it was otherwise. Returns the
+    status."""
+    scal0 = st.scal.copy()
+    n_on, V1, t1, s1, amp, c1b = modal_prepare(veh, mb, ex, st, wk, level, accel)
+    equilibrium_tangent(veh, level, V1, wk)
+    status = iterate(MODAL, veh, mb, level, st, wk, n_on, V1, c1b)
+    it = wk.out_int[0]
+    if status == OK or (status == NOT_CONVERGED and commit_unconverged):
+        bs = modal_commit(mb, ex, st, wk, level, n_on, t1, amp, sens_d, sens_a)
+        if bs != OK:
+            st.scal[:] = scal0
+            return bs
+        commit_vehicles(veh, st, wk, it, t1, s1, V1)
+    else:
+        st.scal[:] = scal0            # the impact trigger too
+        st.count[STEPS] += 1
+        st.count[ITERATIONS] += it
+    return status
+
+
+@njit(cache=True)
+def record_row(i, every, last):
+    """Row of step ``i`` in a record of every ``every``-th step and the ``last``; -1 for
+    a step not recorded."""
+    if i % every == 0:
+        return i // every
+    if i == last:
+        return i // every + 1
+    return -1
+
+
+@njit(cache=True)
+def modal_steps(veh, mb, ex, st, wk, i0, i1, last, accel, rec_every, rec_tsv, rec_Q, rec_Y,
+                rec_cb, rec_yw, rec_sd, rec_sa, rec_imp, rec_it):
+    """Steps ``i0 .. i1-1`` at the run's step; stops at the first one that does not
+    converge (the caller halves it). Returns ``(index of that step or i1, status)``;
+    rows as :func:`record_row` (clipped to the record's length)."""
+    sens_d = np.zeros(mb.O.shape[0])
+    sens_a = np.zeros(mb.O.shape[0])
+    for i in range(i0, i1):
+        status = modal_step(veh, mb, ex, st, wk, 0, accel, False, sens_d, sens_a)
+        if status != OK:
+            return i, status
+        row = record_row(i, rec_every, last)
+        if row >= 0:
+            record(veh, st, wk, sens_d, sens_a, wk.out_f[0], wk.out_int[0],
+                   min(row, rec_tsv.shape[0] - 1), rec_tsv, rec_Q, rec_Y, rec_cb, rec_yw,
+                   rec_sd, rec_sa, rec_imp, rec_it)
+    return i1, OK

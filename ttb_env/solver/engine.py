@@ -1,0 +1,317 @@
+"""Stepping a coupled model: :func:`step` and :func:`simulate`.
+
+``step(model, excitation, state, n, accel)`` advances the state in place, as MuJoCo's
+``mj_step`` does with ``mjModel``/``mjData``. Per step (t -> t + dt), Newmark on both
+subsystems: average acceleration for the bridge; for the vehicles ``gamma = 0.6,
+beta = 0.3025`` (see :func:`~ttb_env.solver.model.build_model`):
+
+1. the train advances (speed changed by ``accel`` over the step); wheel positions,
+   irregularity and the deck points under the wheels (Hermite shape functions, rail
+   offsets) are evaluated once;
+2. fixed-point iteration: the bridge takes a trial step under the current loads on the
+   deck (plus the vessel impact); the rail motion under each wheel follows
+   (displacement, and velocity including the convective ``V du/dx`` term); the vehicles
+   take one modified-Newton Newmark update on a tangent (suspension plus the contact
+   linearised at equilibrium, rebuilt when the speed changes by 0.1 m/s or crosses
+   ``v_min``); the kernel gives new wheel-rail forces;
+3. the iteration stops when the change of the wheel-rail forces (and of the pad forces
+   on elastic rails) falls below ``tol * Q0``. When a wheel runs onto its flange or
+   lifts, an iteration that stops contracting re-linearises the contact at the current
+   iterate, and one whose residual grows has its updates damped. A step that still
+   ends above the tolerance after ``max_iter``, diverges or puts a wheel off its table
+   is redone from its start as two steps of dt/2 (down to dt/4: a flange impact on
+   rigid rails lasts a few ms), counted in ``halved_steps``; one that fails even then
+   is committed and counted (``unconverged_steps``), or raised (divergence,
+   derailment) with the time and wheelset.
+
+For the modal operator whole runs of steps go through one compiled call
+(:func:`~ttb_env.solver.compiled.modal_steps`); Python only sees the rare halved
+step. The full order forms the structure's point compliance by sparse solves each step
+and runs the same compiled iteration.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from time import perf_counter
+
+import numpy as np
+
+from ..progress import steps as progress_steps
+from . import compiled as cc
+from .compiled import ModalArrays, WorkArrays
+from .excitation import Excitation
+from .model import MAX_HALVINGS, Model
+from .newmark import DivergenceError, WheelsetOffTable
+from .result import TrainResult
+from .state import State
+
+
+# ------------------------------------------------------------------ workspace
+def _workspace(model: Model) -> WorkArrays:
+    """Scratch arrays and the tangent cache of a model (one per process)."""
+    wk = model._lazy.get("work")
+    if wk is None:
+        veh = model.veh
+        n_c, nd = veh.M.shape[:2]
+        n_ws = veh.ws_coach.size
+        n_b = model.structure.n if model.modal is not None else 1
+        n_p = 4 * n_ws
+        n_pg = n_p if model.modal is None else 1
+        n_lev = veh.dts.size
+        z = np.zeros
+        wk = WorkArrays(
+            x=z(n_ws), base_d=z((n_ws, 2, 2)), base_v=z((n_ws, 2, 2)), psi=z(n_ws),
+            on=z(n_ws, np.int64), elem=z(n_ws, np.int64), sloc=z(n_ws),
+            B=z((n_p, n_b)), Bx=z((n_p, n_b)), Bu0=z(n_p), Bxu0=z(n_p), Bvc=z(n_p), Bu=z(n_p),
+            Bxu=z(n_p), G=z(n_pg * n_pg), Gx=z(n_pg * n_pg), resid=z(n_p), fvec=z(n_p),
+            hist=z(n_b), u_free=z(n_b), du=z(n_b), g=z(n_b), vconst=z(n_b),
+            q1=z((n_c, nd)), v1=z((n_c, nd)), a1=z((n_c, nd)), a_h=z((n_c, nd)),
+            v_h=z((n_c, nd)), r_hist=z((n_c, nd)), F=z((n_c, nd)), R=z((n_c, nd)),
+            dq=z((n_c, nd)), qw=z((n_ws, 5)), vw=z((n_ws, 5)), gen=z((n_ws, 5)),
+            d=z((n_ws, 2, 2)), dv=z((n_ws, 2, 2)), d_rail=z((n_ws, 2, 2)),
+            v_rail=z((n_ws, 2, 2)), wheel=z((n_ws, 2, 4)), rl=z((n_ws, 2, 2)),
+            load=z((n_ws, 2, 2)), rail_force=z((n_ws, 2, 2)), contact=z((n_ws, 2, 2)),
+            status=z(n_ws, np.int64), Kinv=z((n_lev, n_c, nd, nd)),
+            Kinv_key=np.full((n_lev, 2), np.nan), Kinv_it=z((n_lev, n_c, nd, nd)),
+            use_it=np.zeros((n_lev, n_c), bool),
+            Kinv_prev=z((n_c, nd, nd)), fbump=z((n_c, max(veh.bump_rows.shape[1], 1))),
+            out_int=z(2, np.int64), out_f=z(2))
+        model._lazy["work"] = wk
+    return wk
+
+
+def _dummy_modal() -> ModalArrays:
+    z1, z2 = np.zeros(1), np.zeros((1, 1))
+    return ModalArrays(z2, z2, np.zeros((1, 1, 1)), z1, z1, z1, 0.0, np.zeros((1, 2, 4, 2, 1)),
+                       np.zeros((1, 2, 4, 2, 0)), np.zeros((1, 0)), np.zeros((0, 1)),
+                       np.zeros((0, 0)))
+
+
+@dataclass
+class Records:
+    """Preallocated step outputs (row ``i`` for the ``i``-th recorded step)."""
+
+    tsv: np.ndarray               # (n, 3): time, head position, speed
+    Q: np.ndarray                 # (n, n_ws, 2)
+    Y: np.ndarray
+    carbody_acc: np.ndarray       # (n, n_c, 2, 2)
+    wheelset_lateral: np.ndarray  # (n, n_ws)
+    sensor_disp: np.ndarray       # (n, 3 n_s)
+    sensor_acc: np.ndarray
+    impact_N: np.ndarray          # (n,)
+    iterations: np.ndarray        # (n,) int
+
+    @classmethod
+    def empty(cls, model: Model, n: int) -> "Records":
+        n_ws, n_c = model.n_ws, model.n_coaches
+        ns3 = 3 * len(model.sensors.names)
+        return cls(np.zeros((n, 3)), np.zeros((n, n_ws, 2)), np.zeros((n, n_ws, 2)),
+                   np.zeros((n, n_c, 2, 2)), np.zeros((n, n_ws)), np.zeros((n, ns3)),
+                   np.zeros((n, ns3)), np.zeros(n), np.zeros(n, np.int64))
+
+    def args(self) -> tuple:
+        return (self.tsv, self.Q, self.Y, self.carbody_acc, self.wheelset_lateral,
+                self.sensor_disp, self.sensor_acc, self.impact_N, self.iterations)
+
+
+# --------------------------------------------------------------- one step
+def _raise(model: Model, state: State, status: int, level: int) -> None:
+    wk = _workspace(model)
+    t1 = state.t + model.veh.dts[level]
+    note = f"now {model.dt:g} s" + ("" if level == 0 else f"; it failed at {model.veh.dts[level]:g} s")
+    if status == cc.OFF_TABLE:
+        w = int(wk.out_int[1])
+        raise WheelsetOffTable(
+            f"wheelset {w + 1} left the contact table (|y - y_rail| > "
+            f"{model.table.y[-1] * 1e3:.0f} mm) at t = {t1:.4f} s: flange climbing "
+            f"(derailment), or a numerical instability if it persists at a smaller "
+            f"solver.dt_s ({note})", t1, w + 1)
+    if status == cc.BRIDGE_DIVERGED:
+        raise DivergenceError(f"bridge response diverged at t = {t1:.4f} s (non-finite); "
+                              f"reduce solver.dt_s ({note}) or check the model for mechanisms")
+    raise DivergenceError(f"vehicle response diverged at t = {t1:.4f} s; reduce "
+                          f"solver.dt_s ({note})")
+
+
+def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverged: bool,
+               sens_d: np.ndarray, sens_a: np.ndarray) -> int:
+    """One full-order step: the structure's point compliance from sparse solves, then
+    the compiled iteration; committed as :func:`compiled.modal_step` commits."""
+    veh, wk, sa = model.veh, _workspace(model), st.arrays
+    dt = float(veh.dts[level])
+    scal0 = sa.scal.copy()
+    V1, Vm, t1, s1 = cc.advance_train(sa.scal, accel, dt, veh.ws_offsets, wk.x)
+    cc.rails_at(ex, wk.x, V1, wk.base_d, wk.base_v, wk.psi)
+    amp = cc.impact_amplitude(ex, sa.scal, t1, s1, Vm, veh.head_coach_x)
+    wk.out_f[0] = amp
+    op = model.structure
+    lu = model.bridge_lu(level)
+    gb, bb = 0.5, 0.25
+    c0, c1 = 1.0 / (bb * dt * dt), gb / (bb * dt)
+    u, v, a = sa.ub, sa.vb, sa.ab
+    hist = (op.M @ (c0 * u + v / (bb * dt) + (0.5 / bb - 1.0) * a)
+            + op.C @ (c1 * u + (gb / bb - 1.0) * v + dt * (0.5 * gb / bb - 1.0) * a))
+    if amp:
+        hist = hist + model.impact.patterns[:, ex.pier] * amp
+    u_free = lu.solve(hist)
+    vconst = (1.0 - gb / bb) * v + dt * (1.0 - 0.5 * gb / bb) * a - c1 * u
+    on = np.flatnonzero(model.sampler.on_deck(wk.x))
+    n_on = on.size
+    W = None
+    wk.resid[:] = 0.0
+    if n_on:
+        wk.on[:n_on] = on
+        xp = np.repeat(wk.x[on], 2)
+        offs = np.tile(model.rail_offsets, (n_on, 1))
+        coef, dcoef, idx = model.sampler.sample(xp, offs, slope=True)
+        B = op.point_operator(coef[:, 1:3, :], idx)
+        Bx = op.point_operator(dcoef[:, 1:3, :], idx)
+        W = lu.solve(np.asarray(B.T.todense()))                # (n, 4 n_on)
+        n_p = 4 * n_on
+        wk.G[:n_p * n_p] = np.asarray(B @ W).ravel()
+        wk.Gx[:n_p * n_p] = np.asarray(Bx @ W).ravel()
+        wk.Bu0[:n_p] = B @ u_free
+        wk.Bxu0[:n_p] = Bx @ u_free
+        wk.Bvc[:n_p] = B @ vconst
+    cc.equilibrium_tangent(veh, level, V1, wk)
+    status = cc.iterate(cc.COMPLIANCE, veh, _dummy_modal(), level, sa, wk, n_on, V1, c1)
+    it = int(wk.out_int[0])
+    if status == cc.OK or (status == cc.NOT_CONVERGED and commit_unconverged):
+        u1 = u_free + (W @ wk.fvec[:4 * n_on] if n_on else 0.0)
+        a1 = c0 * (u1 - u) - v / (bb * dt) - (0.5 / bb - 1.0) * a
+        v1 = v + dt * ((1.0 - gb) * a + gb * a1)
+        if not (np.isfinite(u1).all() and np.isfinite(v1).all()):
+            sa.scal[:] = scal0
+            return cc.BRIDGE_DIVERGED
+        sa.ub[:], sa.vb[:], sa.ab[:] = u1, v1, a1
+        if sens_d.size:
+            sens_d[:] = model.sensor_obs @ u1
+            sens_a[:] = model.sensor_obs @ a1
+        cc.commit_vehicles(veh, sa, wk, it, t1, s1, V1)
+    else:
+        sa.scal[:] = scal0
+        sa.count[cc.STEPS] += 1
+        sa.count[cc.ITERATIONS] += it
+    return status
+
+
+def _one(model: Model, ex, st: State, level: int, accel: float, sens_d, sens_a) -> int:
+    """One attempt at ``level``, committed unless it fails (at the finest level a
+    non-converged step is committed)."""
+    last = level == MAX_HALVINGS
+    if model.modal is not None:
+        return cc.modal_step(model.veh, model.modal, ex, st.arrays, _workspace(model), level,
+                             float(accel), last, sens_d, sens_a)
+    return _full_step(model, ex, st, level, accel, last, sens_d, sens_a)
+
+
+def _advance(model: Model, ex, st: State, level: int, accel: float, sens_d, sens_a) -> bool:
+    """A step at ``level``, halved where it fails; returns whether every part converged
+    (raises where a divergence or derailment persists at the finest level)."""
+    status = _one(model, ex, st, level, accel, sens_d, sens_a)
+    if status == cc.OK:
+        return True
+    if level == MAX_HALVINGS:
+        if status == cc.NOT_CONVERGED:
+            return False
+        _raise(model, st, status, level)
+    st.arrays.count[cc.HALVED] += 1
+    first = _advance(model, ex, st, level + 1, accel, sens_d, sens_a)
+    second = _advance(model, ex, st, level + 1, accel, sens_d, sens_a)
+    return first and second
+
+
+def step(model: Model, excitation: Excitation, state: State, n: int = 1, accel: float = 0.0,
+         records: Records | None = None, record_every: int = 1) -> Records:
+    """Advance ``state`` by ``n`` steps of ``model.dt``; ``accel`` (m/s^2) changes the
+    speed (the speed stops at zero).
+
+    With ``records``, the outputs of every ``record_every``-th step and of the last go
+    to the rows of :func:`~ttb_env.solver.compiled.record_row`; without, the last
+    step's outputs go to one row that the next call overwrites. Returns the records.
+    Raises :class:`WheelsetOffTable` (a derailment: the state stays at the last
+    committed step) or :class:`DivergenceError`.
+    """
+    if records is None:
+        records, record_every = _last_record(model), max(n, 1)
+    _steps(model, excitation.arrays(model), state, 0, n, n - 1, records,
+           max(int(record_every), 1), accel)
+    return records
+
+
+def _steps(model: Model, ex, state: State, i0: int, i1: int, last: int, rec: Records,
+           every: int, accel: float) -> None:
+    """Steps ``i0 .. i1-1`` of a call whose last step is ``last``."""
+    ns3 = 3 * len(model.sensors.names)
+    sens_d, sens_a = np.zeros(ns3), np.zeros(ns3)
+    wk = _workspace(model)
+    i = i0
+    while i < i1:
+        if model.modal is not None:
+            # a run of steps in one compiled call, up to the first that needs halving
+            i, status = cc.modal_steps(model.veh, model.modal, ex, state.arrays, wk, i, i1,
+                                       last, float(accel), every, *rec.args())
+            if status == cc.OK:
+                break
+        if not _advance(model, ex, state, 0, accel, sens_d, sens_a):
+            state.arrays.count[cc.UNCONVERGED] += 1
+        row = cc.record_row(i, every, last)
+        if row >= 0:
+            cc.record(model.veh, state.arrays, wk, sens_d, sens_a, wk.out_f[0], wk.out_int[0],
+                      min(row, rec.tsv.shape[0] - 1), *rec.args())
+        i += 1
+
+
+def _last_record(model: Model) -> Records:
+    rec = model._lazy.get("last")
+    if rec is None:
+        rec = model._lazy["last"] = Records.empty(model, 1)
+    return rec
+
+
+def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *,
+             progress: bool = False, record_every: int = 1) -> TrainResult:
+    """Run ``n_steps`` steps at constant speed and record every ``record_every``-th.
+
+    A derailment (a wheelset off its contact table) ends the run and is reported in
+    ``TrainResult.derailment`` with what was computed up to it.
+    """
+    every = max(int(record_every), 1)
+    n_rows = (n_steps - 1) // every + 2
+    ex = excitation.arrays(model)
+    rec = Records.empty(model, n_rows)
+    chunk = max(1, min(n_steps, 500))
+    derailment = None
+    done = 0
+    tick = perf_counter()
+    for _ in progress_steps((n_steps + chunk - 1) // chunk, f"train-bridge ({model.kind})", progress):
+        m = min(chunk, n_steps - done)
+        try:
+            _steps(model, ex, state, done, done + m, n_steps - 1, rec, every, 0.0)
+        except WheelsetOffTable as exc:
+            # a result, not a failure: keep what was computed up to the derailment
+            derailment = {"time_s": exc.time_s, "wheelset": exc.wheelset,
+                          "head_x_m": state.s, "message": str(exc)}
+            break
+        done += m
+    wall = perf_counter() - tick
+    rows = _rows_written(rec, state)
+    if rows == 0:
+        raise DivergenceError(derailment["message"] if derailment else "no step was computed")
+    r = Records(*(a[:rows] for a in rec.args()))
+    d = state.diagnostics
+    ns = len(model.sensors.names)
+    tsv = r.tsv
+    return TrainResult(tsv[:, 0].copy(), tsv[:, 1].copy(), tsv[:, 2].copy(), r.Q, r.Y, model.veh.Q0,
+                       r.carbody_acc, r.wheelset_lateral, model.veh.ws_offsets, model.sensors.names,
+                       r.sensor_disp.reshape(rows, ns, 3), r.sensor_acc.reshape(rows, ns, 3),
+                       r.impact_N, model.kind, d.max_iterations, d.max_force_residual_N,
+                       model.bridge_length_m, derailment, d.unconverged_steps, d.tangent_updates,
+                       d.halved_steps, model.train.coach_x[:, None] + model.veh.carbody_x,
+                       model.veh.ws_coach, wall_time_s=wall)
+
+
+def _rows_written(rec: Records, state: State) -> int:
+    """Rows of ``rec`` filled so far (times are positive and increasing)."""
+    t = rec.tsv[:, 0]
+    return int(np.count_nonzero(t > 0.0)) if t.size else 0

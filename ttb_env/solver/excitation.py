@@ -1,0 +1,131 @@
+"""What varies from one coupled run to the next, on a fixed :class:`~ttb_env.solver.model.Model`.
+
+An :class:`Excitation` is the track irregularity sample (with the run's fade-in), the
+vessel impact (record, pier, onset by time or by the train's position) and the scale of
+the model's thermal rail deformation; they combine freely. Building one costs the
+irregularity synthesis only (FFT: milliseconds per seed), never a model rebuild.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..events.impact import ImpactForce
+from ..track.irregularity import TrackIrregularity
+from .compiled import ExcitationArrays
+
+TRIGGERS = ("time", "train_over_pier")
+
+
+@dataclass(frozen=True)
+class Impact:
+    """A vessel impact on one pier.
+
+    Attributes
+    ----------
+    force : ImpactForce
+        The force record (its ``start_time_s`` is ignored: the onset decides).
+    pier : int
+        Pier hit, 1-based as in the scenario.
+    trigger : {"time", "train_over_pier"}
+        Onset at ``onset_time_s``, or when the head coach's centre passes
+        ``onset_x_m`` (default: the pier).
+    onset_time_s : float, s
+    onset_x_m : float or None, m
+    """
+
+    force: ImpactForce
+    pier: int
+    trigger: str = "time"
+    onset_time_s: float = 0.0
+    onset_x_m: float | None = None
+
+    def __post_init__(self):
+        if self.trigger not in TRIGGERS:
+            raise ValueError(f"impact trigger = {self.trigger!r}: must be one of {', '.join(TRIGGERS)}")
+        if self.pier < 1:
+            raise ValueError(f"impact pier = {self.pier}: must be >= 1")
+
+
+@dataclass(frozen=True)
+class Excitation:
+    """Irregularity, impact and thermal state of one run.
+
+    Attributes
+    ----------
+    irregularity : TrackIrregularity or None
+        Rail irregularity along the line (already faded in from the run's start).
+    impact : Impact or None
+    thermal_scale : float
+        Multiple of the model's thermal rail deformation (1: the scenario's event; 0:
+        none).
+    """
+
+    irregularity: TrackIrregularity | None = None
+    impact: Impact | None = None
+    thermal_scale: float = 0.0
+    _arrays: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def arrays(self, model) -> ExcitationArrays:
+        """The arrays the compiled step reads (built once per model)."""
+        key = id(model)
+        if key not in self._arrays:
+            self._arrays.clear()
+            self._arrays[key] = _compile(self, model)
+        return self._arrays[key]
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_arrays"] = {}
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+
+
+def _rails(irr: TrackIrregularity | None, thermal: dict | None, scale: float):
+    """(x0, dx, values, slopes): both rails' lateral and vertical offsets on one uniform
+    grid, the thermal deformation (times ``scale``) added on the bridge."""
+    if irr is None and (thermal is None or scale == 0.0):
+        return 0.0, 1.0, np.zeros((0, 2, 2)), np.zeros((0, 2, 2))
+    if irr is None:
+        x = thermal["x_m"]
+        dx = float(x[1] - x[0])
+        vals = np.zeros((x.size, 2, 2))
+        slopes = np.zeros((x.size, 2, 2))
+    else:
+        x = irr.x_m
+        dx = irr.dx
+        r = irr.rails()
+        vals = np.stack([np.stack([r["y_left"], r["z_left"]], -1),
+                         np.stack([r["y_right"], r["z_right"]], -1)], 1)
+        slopes = np.stack([np.stack([r["dy_left"], r["dz_left"]], -1),
+                           np.stack([r["dy_right"], r["dz_right"]], -1)], 1)
+    if thermal is not None and scale != 0.0:
+        for s in range(2):
+            for c in range(2):
+                extra = scale * np.interp(x, thermal["x_m"], thermal["values"][:, s, c],
+                                          left=0.0, right=0.0)
+                vals[:, s, c] = vals[:, s, c] + extra
+                slopes[:, s, c] = slopes[:, s, c] + np.gradient(extra, x)
+    return float(x[0]), dx, np.ascontiguousarray(vals), np.ascontiguousarray(slopes)
+
+
+def _compile(ex: Excitation, model) -> ExcitationArrays:
+    x0, dx, vals, slopes = _rails(ex.irregularity, model.thermal, ex.thermal_scale)
+    imp = ex.impact
+    if imp is None:
+        return ExcitationArrays(vals, slopes, x0, dx, np.zeros(0), np.zeros(0), 0, 0, 0.0, 0.0)
+    loads = model.impact
+    if loads is None:
+        raise ValueError("the excitation has an impact but the model has no impact loads "
+                         "(build it from a scenario with event.type = barge, bulb or csv)")
+    n_p = loads.pier_x_m.size
+    if imp.pier > n_p:
+        raise ValueError(f"impact pier = {imp.pier}: the model has unit loads for piers 1..{n_p}")
+    px = float(loads.pier_x_m[imp.pier - 1])
+    return ExcitationArrays(vals, slopes, x0, dx, np.asarray(imp.force.t_s, float),
+                            np.asarray(imp.force.force_N, float), imp.pier - 1,
+                            TRIGGERS.index(imp.trigger), float(imp.onset_time_s),
+                            px if imp.onset_x_m is None else float(imp.onset_x_m))

@@ -1,0 +1,268 @@
+"""The coupled model: the physical system only, immutable and picklable.
+
+:class:`Model` holds the train, the contact table, the structure operator, the sensors,
+the unit impact loads of every pier and the arrays the compiled step reads
+(:class:`~ttb_env.solver.compiled.VehicleArrays`, and for the modal operator
+:class:`~ttb_env.solver.compiled.ModalArrays`). What varies from run to run (the
+irregularity sample, the impact, the thermal scale) is the
+:class:`~ttb_env.solver.excitation.Excitation`; what evolves is the
+:class:`~ttb_env.solver.state.State`.
+
+Factorisations (the full-order Newmark LU per step level) are built lazily in each
+process and never pickled, so a model can go to worker processes.
+
+Vehicle coordinates are deviations from equilibrium on rigid level track, and the
+wheel-rail forces enter as their deviation from the equilibrium ones (standing, or
+rolling, which adds the speed-independent spin-creep forces), so a train on rigid
+track stays exactly in equilibrium: at rest with ``Q = Q0``.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+import scipy.sparse as sp
+import scipy.sparse.linalg as sla
+
+from ..bridge.sampler import DeckSampler
+from ..contact.geometry import ContactTable
+from ..contact.kernel import pack_table, static_approach, wheel_rail_forces
+from ..track.rail_support import RailSupport, augment
+from ..vehicle.model import PITCH, Train
+from .bridge_only import SensorSet
+from .compiled import ModalArrays, VehicleArrays
+from .structure import StructureOperator
+
+MAX_HALVINGS = 2
+"""A step that fails is redone as two of dt/2, and those down to dt/4."""
+
+
+@dataclass(frozen=True)
+class ImpactLoads:
+    """Unit loads of a vessel impact on each pier that can be hit (1 N at the impact
+    height, in the impact direction)."""
+
+    pier_x_m: np.ndarray          # (n_p,) pier positions along the deck
+    patterns: np.ndarray          # (n_dof, n_p) physical unit load vectors
+    generalised: np.ndarray       # (n, n_p) on the structure's coordinates
+    residual: np.ndarray | None   # (n_dof, n_p) static residual (reduced order) or None
+
+
+@dataclass(frozen=True, eq=False)
+class Model:
+    """Compiled, read-only coupled model (see :func:`build_model`).
+
+    Attributes
+    ----------
+    train, table, structure, sensors, support
+        The parts it was built from.
+    dt : float, s
+        The run's time step (finer steps, ``dt / 2**level``, are used where a step must
+        be halved).
+    veh : VehicleArrays
+        Vehicle matrices (with the elastic rail dofs, if any), wheelset maps, contact
+        table and equilibrium forces.
+    modal : ModalArrays or None
+        The modal bridge as the compiled step reads it; ``None`` for the full order.
+    impact : ImpactLoads or None
+        Unit impact loads of every pier.
+    thermal : dict or None
+        Rail deformation of the scenario's thermal event on a grid along the bridge
+        (``x_m`` and ``(n, 2 rails, 2: lateral, vertical)`` values and slopes); the
+        excitation scales it.
+    """
+
+    train: Train
+    table: ContactTable
+    structure: StructureOperator
+    sensors: SensorSet
+    support: RailSupport | None
+    rail_offsets: np.ndarray
+    dt: float
+    veh: VehicleArrays
+    modal: ModalArrays | None
+    sampler: DeckSampler
+    sensor_obs: object
+    impact: ImpactLoads | None = None
+    thermal: dict | None = None
+    bridge_length_m: float = 0.0
+    _lazy: dict = field(default_factory=dict, repr=False, compare=False)
+
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_lazy"] = {}
+        return state
+
+    def __setstate__(self, state):
+        self.__dict__.update(state)
+
+    @property
+    def n_ws(self) -> int:
+        return self.veh.ws_coach.size
+
+    @property
+    def n_coaches(self) -> int:
+        return self.veh.M.shape[0]
+
+    @property
+    def Q0(self) -> np.ndarray:
+        """(n_ws,) static wheel load of each wheelset's wheels, N."""
+        return self.veh.Q0
+
+    @property
+    def kind(self) -> str:
+        return self.structure.kind
+
+    @property
+    def tol_N(self) -> float:
+        return self.veh.tol * float(self.veh.Q0.max())
+
+    def with_solver(self, **changes) -> "Model":
+        """The same model with other solver settings (``tol``, ``max_iter``,
+        ``fastsim``, ``mu``, ``contact_damping``); its caches start empty."""
+        allowed = {"tol", "max_iter", "fastsim", "mu", "contact_damping"}
+        bad = set(changes) - allowed
+        if bad:
+            raise ValueError(f"with_solver: {sorted(bad)[0]!r} is not a solver setting; "
+                             f"allowed: {', '.join(sorted(allowed))}")
+        return replace(self, veh=self.veh._replace(**changes), _lazy={})
+
+    def bridge_lu(self, level: int):
+        """Sparse LU of the full-order bridge's Newmark effective matrix at the step of
+        ``level`` (built once per process)."""
+        key = ("lu", level)
+        if key not in self._lazy:
+            op = self.structure
+            dt = self.dt / 2**level
+            keff = op.K + (0.5 / (0.25 * dt)) * op.C + (1.0 / (0.25 * dt * dt)) * op.M
+            self._lazy[key] = sla.splu(sp.csc_matrix(keff))
+        return self._lazy[key]
+
+
+def _effective(M, C, K, gamma: float, beta: float, dt: float) -> np.ndarray:
+    """Newmark effective stiffness ``K + C gamma/(beta dt) + M/(beta dt^2)``."""
+    return K + C * gamma / (beta * dt) + M / (beta * dt**2)
+
+
+def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sensors: SensorSet,
+                  impact: ImpactLoads | None, dts: np.ndarray) -> ModalArrays:
+    """The modal bridge for the compiled step: mode shapes at the two rails per deck
+    element as cubic monomials in the local coordinate (exact: the Hermite
+    interpolation of :class:`~ttb_env.bridge.sampler.DeckSampler` projected on the
+    modes), the impact residual the same way, Newmark inverses per step level."""
+    phi = structure.basis.shapes
+    n = structure.n
+    ne = sampler.elems.size
+    r = np.asarray(rail_offsets, float)
+    P = np.zeros((ne, 2, 4, 2, n))
+    res = impact.residual if impact is not None and impact.residual is not None else None
+    n_res = 0 if res is None else res.shape[1]
+    R = np.zeros((ne, 2, 4, 2, n_res))
+    for s in range(2):
+        off = np.zeros((3, 3))
+        off[0, 1], off[0, 2] = -r[s, 2], r[s, 1]
+        off[1, 0], off[1, 2] = r[s, 2], -r[s, 0]
+        off[2, 0], off[2, 1] = -r[s, 1], r[s, 0]
+        for m in range(4):
+            coef = (sampler._U[:, m] - off @ sampler._Th[:, m]) * sampler.mask[:, None, :]
+            coef = coef[:, 1:3, :]                                 # lateral, vertical
+            P[:, s, m] = np.einsum("ecj,ejm->ecm", coef, phi[sampler.idx])
+            if n_res:
+                R[:, s, m] = np.einsum("ecj,ejp->ecp", coef, res[sampler.idx])
+    M, C, K = (np.ascontiguousarray(np.asarray(a, float)) for a in (structure.M, structure.C, structure.K))
+    Kinv = np.array([np.linalg.inv(_effective(M, C, K, 0.5, 0.25, dt)) for dt in dts])
+    O = np.ascontiguousarray(structure.observation(sensors.S)) if sensors.S.shape[0] else np.zeros((0, n))
+    O_res = (np.asarray(sensors.S @ res).reshape(-1, n_res) if n_res and sensors.S.shape[0]
+             else np.zeros((O.shape[0], n_res)))
+    pattern = (np.ascontiguousarray(impact.generalised) if impact is not None
+               else np.zeros((n, 0)))
+    return ModalArrays(M, C, Kinv, dts, sampler.x0.copy(), sampler.L.copy(), sampler.x_end,
+                       P, R, pattern, O, np.ascontiguousarray(O_res))
+
+
+def build_model(train: Train, table: ContactTable, structure: StructureOperator,
+                sensors: SensorSet, dt: float, *, rail_offsets: np.ndarray,
+                impact: ImpactLoads | None = None, thermal: dict | None = None,
+                mu: float = 0.3, fastsim: bool = False, tol: float = 1e-4,
+                gamma: float = 0.6, contact_damping: float = 0.0,
+                rail_support: RailSupport | None = None, max_iter: int = 30,
+                v_min: float = 0.1, bridge_length_m: float = 0.0) -> Model:
+    """Assemble the coupled model from its parts.
+
+    ``rail_support``: an elastic rail under every wheel (four rail dofs per wheelset
+    appended to its vehicle, see :mod:`ttb_env.track.rail_support`); ``None``: the rail
+    heads follow the deck rigidly. The vehicles' Newmark uses ``gamma`` (0.6 by
+    default) with ``beta = (gamma + 1/2)^2 / 4``: it damps the wheelset modes on the
+    Hertz contact (100-200 Hz, unresolved at dt ~ 1 ms) and the body modes (1-10 Hz)
+    only by ``(gamma - 1/2) omega dt / 2``.
+    """
+    coaches = train.coaches
+    if len({(c.n_dof, len(c.wheelset_bodies)) for c in coaches}) != 1:
+        raise ValueError("every vehicle of a train must have the same number of dofs "
+                         "and wheelsets")
+    mats = [(c.M, c.K, c.C) for c in coaches]
+    n_wc = len(coaches[0].wheelset_bodies)
+    rail_dofs = np.zeros((len(coaches) * n_wc, 0), np.int64)
+    if rail_support is not None:
+        mats, rd = [], []
+        for c in coaches:
+            *mkc, dofs = augment(c.M, c.K, c.C, n_wc, rail_support)
+            mats.append(mkc)
+            rd.append(dofs)
+        rail_dofs = np.vstack(rd).astype(np.int64)
+    M, K, C = (np.ascontiguousarray(np.array([m[i] for m in mats], float)) for i in range(3))
+    nd = M.shape[1]
+    bump = np.ascontiguousarray(np.array([np.pad(c.bump_rows, ((0, 0), (0, nd - c.n_dof)))
+                                          for c in coaches], float))
+    bump_par = np.array([c.bump_par for c in coaches], float)
+    Q0 = train.static_wheel_loads
+    a0 = static_approach(table, Q0)
+    n_ws = Q0.size
+    beta = (gamma + 0.5) ** 2 / 4
+    dts = dt / 2.0 ** np.arange(MAX_HALVINGS + 1)
+    ws_coach = np.concatenate([np.full(len(c.wheelset_bodies), i) for i, c in enumerate(coaches)]).astype(np.int64)
+    ws_dofs = np.vstack([c.wheelset_dofs(k) for c in coaches
+                         for k in range(len(c.wheelset_bodies))]).astype(np.int64)
+    bounded = np.ones(M.shape[:2], bool)
+    bounded[ws_coach, ws_dofs[:, PITCH]] = False      # spin angles: no spring holds them
+    sup_k = rail_support.stiffness_N_m if rail_support is not None else np.zeros(2)
+    sup_c = rail_support.damping_Ns_m if rail_support is not None else np.zeros(2)
+    veh = VehicleArrays(
+        M=M, K=K, C=C, K_eff=np.array([_effective(M, C, K, gamma, beta, h) for h in dts]),
+        dts=dts, bump_rows=bump, bump_par=bump_par, ws_coach=ws_coach, ws_dofs=ws_dofs,
+        contact_dofs=np.ascontiguousarray(np.hstack([ws_dofs, rail_dofs])), rail_dofs=rail_dofs,
+        sup_k=np.asarray(sup_k, float), sup_c=np.asarray(sup_c, float), bounded=bounded,
+        ws_offsets=train.wheelset_offsets.astype(float), head_coach_x=float(train.coach_x[0]),
+        carbody_x=np.array([[c.params.half_bogie_distance, -c.params.half_bogie_distance]
+                            if c.params else [0.0, 0.0] for c in coaches], float),
+        Q0=Q0.astype(float), a0=a0, gen0=np.zeros((2, n_ws, 5)), rl0=np.zeros((2, n_ws, 2, 2)),
+        tab=pack_table(table), z0=np.asarray(table.z0, float), phi0=np.asarray(table.phi0, float),
+        y_start=float(table.y[0]), dy=float(table.y[1] - table.y[0]), r0=float(table.r0),
+        e0=float(table.e0), G=float(table.materials.G), mu=float(mu), v_min=float(v_min),
+        fastsim=bool(fastsim), contact_damping=float(contact_damping), gamma=float(gamma),
+        beta=float(beta), tol=float(tol), max_iter=int(max_iter))
+    # reference (equilibrium) wheel-rail forces on level rigid track, standing and
+    # rolling: rolling adds the spin-creep forces, which do not depend on the speed
+    # (xi_sp = -sin(delta)/r0), so q = 0 is an equilibrium at any constant speed
+    gen0, rl0 = [], []
+    for Vref in (0.0, max(1.0, 10 * v_min)):
+        z = np.zeros((n_ws, 5))
+        base = np.zeros((n_ws, 2, 2))
+        gen, wheel, rl = np.zeros((n_ws, 5)), np.zeros((n_ws, 2, 4)), np.zeros((n_ws, 2, 2))
+        wheel_rail_forces(veh.tab, veh.z0, veh.phi0, veh.y_start, veh.dy, veh.r0, a0, veh.e0,
+                          z, z, base, base, np.zeros(n_ws), float(Vref), veh.G, veh.mu,
+                          veh.v_min, veh.fastsim, 20, veh.contact_damping, gen, wheel, rl,
+                          np.zeros(n_ws, np.int64))
+        gen0.append(gen)
+        rl0.append(rl)
+    veh = veh._replace(gen0=np.array(gen0), rl0=np.array(rl0))
+    sampler = DeckSampler(structure.fe)
+    offs = np.asarray(rail_offsets, float)
+    modal = (_modal_arrays(structure, sampler, offs, sensors, impact, dts)
+             if structure.kind == "reduced" else None)
+    obs = (structure.observation(sensors.S) if sensors.S.shape[0]
+           else sp.csr_matrix((0, structure.n)))
+    return Model(train=train, table=table, structure=structure, sensors=sensors,
+                 support=rail_support, rail_offsets=offs, dt=float(dt), veh=veh, modal=modal,
+                 sampler=sampler, sensor_obs=obs, impact=impact, thermal=thermal,
+                 bridge_length_m=float(bridge_length_m))

@@ -1,0 +1,125 @@
+"""The mutable state of a coupled run: preallocated arrays only.
+
+:class:`State` is what evolves (train position and speed, vehicle and bridge
+coordinates, the last wheel-rail and deck forces, the impact time);
+:meth:`State.copy` gives an independent snapshot and :meth:`State.restore` puts one
+back, so a learning loop can branch and rewind. The step's counters (iterations,
+halvings, unconverged steps, re-linearisations) travel with it in two small arrays and
+are read through :class:`Diagnostics`.
+"""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import compiled as cc
+from .compiled import StateArrays
+
+
+@dataclass(frozen=True)
+class Diagnostics:
+    """Counters of the coupling iteration since the state was created."""
+
+    steps: int                    # attempts, halved ones included
+    iterations: int
+    max_iterations: int
+    unconverged_steps: int        # run steps with a part above the tolerance at dt/4
+    tangent_updates: int          # contact re-linearisations inside a step
+    halved_steps: int
+    max_force_residual_N: float
+
+    @property
+    def mean_iterations(self) -> float:
+        return self.iterations / max(self.steps, 1)
+
+
+class State:
+    """Everything that evolves in a coupled run (SI).
+
+    Attributes
+    ----------
+    arrays : StateArrays
+        The arrays the compiled step updates in place.
+    """
+
+    __slots__ = ("arrays",)
+
+    def __init__(self, arrays: StateArrays):
+        self.arrays = arrays
+
+    # scalar views
+    @property
+    def t(self) -> float:
+        """Time, s."""
+        return float(self.arrays.scal[cc.T])
+
+    @property
+    def s(self) -> float:
+        """Position of the train head along the line, m."""
+        return float(self.arrays.scal[cc.S])
+
+    @property
+    def V(self) -> float:
+        """Speed, m/s."""
+        return float(self.arrays.scal[cc.V])
+
+    @property
+    def t_impact(self) -> float | None:
+        """Time of the vessel's first contact, s (None before it)."""
+        t = float(self.arrays.scal[cc.T_IMPACT])
+        return None if math.isnan(t) else t
+
+    @property
+    def q(self) -> np.ndarray:
+        return self.arrays.q
+
+    @property
+    def v(self) -> np.ndarray:
+        return self.arrays.v
+
+    @property
+    def a(self) -> np.ndarray:
+        return self.arrays.a
+
+    @property
+    def bridge_u(self) -> np.ndarray:
+        return self.arrays.ub
+
+    @property
+    def contact_force(self) -> np.ndarray:
+        return self.arrays.contact_force
+
+    @property
+    def diagnostics(self) -> Diagnostics:
+        c, f = self.arrays.count, self.arrays.stat
+        return Diagnostics(int(c[cc.STEPS]), int(c[cc.ITERATIONS]), int(c[cc.MAX_ITER]),
+                           int(c[cc.UNCONVERGED]), int(c[cc.TANGENT_UPDATES]),
+                           int(c[cc.HALVED]), float(f[cc.MAX_RESIDUAL]))
+
+    def copy(self) -> "State":
+        """An independent copy (no array is shared)."""
+        return State(StateArrays(*(a.copy() for a in self.arrays)))
+
+    def restore(self, other: "State") -> None:
+        """Overwrite this state with ``other`` (in place, arrays keep their identity)."""
+        for mine, theirs in zip(self.arrays, other.arrays):
+            mine[...] = theirs
+
+
+def initial_state(model, speed_m_s: float, start_x_m: float) -> State:
+    """The train in equilibrium with its head at ``start_x_m`` on rigid, level track,
+    moving at ``speed_m_s``; the bridge at rest. Any start position works: the
+    excitation fades its irregularity in from where the run starts."""
+    veh = model.veh
+    n_c, nd = veh.M.shape[:2]
+    ref = 1 if speed_m_s >= veh.v_min else 0
+    rl = veh.rl0[ref].copy()
+    n_b = model.structure.n
+    arrays = StateArrays(
+        scal=np.array([0.0, float(start_x_m), float(speed_m_s), np.nan]),
+        q=np.zeros((n_c, nd)), v=np.zeros((n_c, nd)), a=np.zeros((n_c, nd)),
+        ub=np.zeros(n_b), vb=np.zeros(n_b), ab=np.zeros(n_b),
+        rail_force=rl, contact_force=rl.copy(), count=np.zeros(6, np.int64), stat=np.zeros(1))
+    return State(arrays)
