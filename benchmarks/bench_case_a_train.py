@@ -1,91 +1,251 @@
-"""Case A with its train: 8 coaches at 150 km/h, 40 MN barge. Wall time of the reduced
-and the full-order coupled run, and of the reduced run on elastic rails (side by side,
-one process), simulated/wall time, and the time per step split into vehicle-contact and
-structure work.
+"""Case A with its train, side by side in one process: the engine's speed.
 
-    python benchmarks/bench_case_a_train.py [--coaches 8] [--json]
+    python benchmarks/bench_case_a_train.py [--quick] [--json]
 
-It also times the two calls every coupling iteration needs, one at a time (medians of
-500): the wheel-rail kernel for the whole train and one bridge trial step. Their sum
-times the mean iteration count is the floor of a step with the Python overhead gone.
+Rows (defaults of the bundled scenario: 150 km/h, 40 MN barge, dt = 1 ms, BLAS on one
+thread):
 
-"structure" is the bridge trial steps, the deck points under the wheels and the rail
-motion; "vehicle-contact" is the kernel, the vehicle Newmark update, bumpstops and the
-bookkeeping of the step. Timings are of one run each (a run is ~17 000 steps, so the
-per-step numbers are means over those); rerun for a spread.
+- ``reduced``: 8 coaches, modal bridge (the default), a whole crossing;
+- ``reduced_2c``: 2 coaches; ``reduced_elastic``: 8 coaches on elastic rails;
+- ``full``: 8 coaches, full-order bridge (point compliance by sparse solves);
+- ``refined_reduced`` / ``refined_full``: the bridge meshed at 0.25 m (10k+ dof), the
+  first 2 s of the crossing, for the ROM / full-order speed ratio on a large model.
+
+For each: real-time factor (simulated / wall time of the stepping), microseconds per
+step, iterations per step, contact re-linearisations. For ``reduced`` the step is also
+split into its parts, each timed in a compiled loop (median of 5 x 400 calls) on the
+state half-way through the crossing: the bridge's per-step preparation (deck points,
+Newmark history, free response), and per iteration the structure's point response,
+the contact kernel and the vehicle update. The linear algebra of a step is set against
+what this machine's BLAS reaches on a large matrix-vector product (memory-bound) and a
+matrix product (compute-bound), measured in the same run: the ratio says how far the
+step is from that floor.
+
+Startup: a fresh process building the model (imports, bridge, contact table, modal
+basis, numba code) with empty caches (``cold``) and again with them filled (``warm``),
+and on a built model a new excitation (seed, force, onset) in milliseconds.
 """
 from __future__ import annotations
 
 import argparse
 import json
+import os
+import subprocess
+import sys
+import tempfile
 import time
 
 import numpy as np
+from numba import njit
+from threadpoolctl import threadpool_limits
 
 from ttb_env.scenario import load
-from ttb_env.simulation import compile_train
-from ttb_env.solver.coupled import _kernel, simulate
+from ttb_env.simulation import build_train_model, compile_train, excitation_for
+from ttb_env.solver import compiled as cc
+from ttb_env.solver import initial_state, simulate, step
+from ttb_env.solver.engine import _workspace
 
-RUNS = {"reduced": ("reduced", "rigid"), "full": ("full", "rigid"),
-        "reduced_elastic": ("reduced", "elastic")}
+BASE = ["event.type='barge'", "event.peak_force_MN=40"]
+RUNS = {"reduced": [], "reduced_2c": ["train.n_coaches=2"],
+        "reduced_elastic": ["track.support.model='elastic'"], "full": ["solver.kind='full'"],
+        "refined_reduced": ["bridge.element_length_m=0.25"],
+        "refined_full": ["bridge.element_length_m=0.25", "solver.kind='full'"]}
+REFINED_S = 2.0
 
 
-def _median_call_s(fn, n: int = 500) -> float:
+@njit
+def _loop_prepare(k, veh, mb, ex, st, wk):
+    s0 = st.scal.copy()
+    for _ in range(k):
+        st.scal[:] = s0
+        cc.modal_prepare(veh, mb, ex, st, wk, 0, 0.0)
+    st.scal[:] = s0
+
+
+@njit
+def _loop_point(k, mb, wk, n_pts):
+    for _ in range(k):
+        cc._point_response(cc.MODAL, mb, 0, n_pts, wk)
+
+
+@njit
+def _loop_contact(k, veh, wk, V):
+    for _ in range(k):
+        cc.contact_forces(veh, wk.q1, wk.v1, wk.d_rail, wk.v_rail, wk.psi, V, wk, wk.F)
+
+
+@njit
+def _loop_vehicle(k, veh, wk):
+    n_c = veh.M.shape[0]
+    for _ in range(k):
+        for c in range(n_c):
+            wk.R[c] = np.dot(veh.K_eff[0, c], wk.q1[c]) + wk.r_hist[c] - wk.F[c]
+            wk.dq[c] = np.dot(wk.Kinv[0, c], wk.R[c])
+
+
+def _median_us(fn, *args, k: int = 400) -> float:
+    fn(1, *args)
     out = []
-    for _ in range(n):
+    for _ in range(5):
         t0 = time.perf_counter()
-        fn()
-        out.append(time.perf_counter() - t0)
-    return float(np.median(out))
+        fn(k, *args)
+        out.append((time.perf_counter() - t0) / k)
+    return 1e6 * float(np.median(out))
+
+
+def _machine_floor() -> dict:
+    """Achieved memory bandwidth (large gemv) and flop rate (gemm) on one thread."""
+    A = np.random.default_rng(0).random((4000, 4000))
+    x = np.ones(4000)
+    B = np.random.default_rng(1).random((600, 600))
+    t = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        A @ x
+        t.append(time.perf_counter() - t0)
+    bw = A.nbytes / np.median(t)
+    t = []
+    for _ in range(5):
+        t0 = time.perf_counter()
+        B @ B
+        t.append(time.perf_counter() - t0)
+    return {"gemv_GB_s": bw / 1e9, "gemm_GFlop_s": 2 * 600**3 / np.median(t) / 1e9}
+
+
+def _split(model, ex, st, n_half: int, floor: dict) -> dict:
+    step(model, ex, st, n_half)
+    veh, mb, wk, exa, sa = model.veh, model.modal, _workspace(model), ex.arrays(model), st.arrays
+    n_on = cc.modal_prepare(veh, mb, exa, sa, wk, 0, 0.0)[0]
+    n_pts, n = 4 * n_on, mb.M.shape[0]
+    cc.contact_forces(veh, wk.q1, wk.v1, wk.d_rail, wk.v_rail, wk.psi, st.V, wk, wk.F)
+    prep = _median_us(_loop_prepare, veh, mb, exa, sa, wk)
+    point = _median_us(_loop_point, mb, wk, n_pts)
+    contact = _median_us(_loop_contact, veh, wk, st.V)
+    vehicle = _median_us(_loop_vehicle, veh, wk)
+    nd, n_c = veh.M.shape[1], veh.M.shape[0]
+    # linear algebra per iteration (flops, bytes): four products with the point
+    # operators and one with the modal inverse; two per coach with its 35 x 35 blocks
+    it_flops = 2 * (4 * n_pts * n + n * n) + 2 * 2 * n_c * nd * nd
+    it_bytes = 8 * (2 * n_pts * n + n * n + 2 * n_c * nd * nd)
+    prep_flops = 2 * (3 * n * n + 3 * n_pts * n) + 14 * n_pts * n
+    prep_bytes = 8 * (3 * n * n + 4 * n_pts * n + 16 * n_on * n)
+    return {"n_points": n_pts, "n_modes": n, "prepare_us": prep, "point_response_us": point,
+            "contact_us": contact, "vehicle_us": vehicle,
+            "floor_iteration_us": 1e6 * max(it_flops / (floor["gemm_GFlop_s"] * 1e9),
+                                            it_bytes / (floor["gemv_GB_s"] * 1e9)),
+            "floor_prepare_us": 1e6 * max(prep_flops / (floor["gemm_GFlop_s"] * 1e9),
+                                          prep_bytes / (floor["gemv_GB_s"] * 1e9))}
+
+
+def _startup() -> dict:
+    code = ("import time; t0 = time.perf_counter()\n"
+            "from ttb_env.scenario import load\nfrom ttb_env.simulation import compile_train\n"
+            "from ttb_env.solver import step\n"
+            "cb, m, ex, st, n = compile_train(load('sea-bridge-ship-impact'))\n"
+            "step(m, ex, st, 1)\nprint(time.perf_counter() - t0)")
+    out = {}
+    with tempfile.TemporaryDirectory() as cache, tempfile.TemporaryDirectory() as nb:
+        env = dict(os.environ, TTB_CACHE_DIR=cache, NUMBA_CACHE_DIR=nb)
+        for name in ("cold", "warm"):
+            t0 = time.perf_counter()
+            r = subprocess.run([sys.executable, "-c", code], env=env, capture_output=True, text=True,
+                               check=True)
+            out[f"startup_{name}_s"] = time.perf_counter() - t0
+            out[f"startup_{name}_in_process_s"] = float(r.stdout.strip().splitlines()[-1])
+    return out
+
+
+def _new_excitation_ms(s, model) -> float:
+    from dataclasses import replace
+
+    from ttb_env.events.impact import default_impact
+    from ttb_env.solver.excitation import Impact
+
+    t = []
+    for seed in range(5):
+        t0 = time.perf_counter()
+        s2 = replace(s, seed=seed + 100)
+        ex = excitation_for(s2, model)
+        ex = replace(ex, impact=Impact(default_impact("bulb", 20e6 + seed * 1e6), 3, "time",
+                                       0.5 + 0.1 * seed))
+        ex.arrays(model)
+        t.append(time.perf_counter() - t0)
+    return 1e3 * float(np.median(t))
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--coaches", type=int, default=8)
+    ap.add_argument("--quick", action="store_true", help="skip the refined model and startup")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
-    rows = {}
-    for name, (kind, support) in RUNS.items():
-        s = load("sea-bridge-ship-impact", [f"solver.kind='{kind}'", "event.type='barge'",
-                                            "event.peak_force_MN=40", f"train.n_coaches={args.coaches}",
-                                            f"track.support.model='{support}'"])
-        t0 = time.perf_counter()
-        cb, model, st, n = compile_train(s)
-        t_compile = time.perf_counter() - t0
-        t0 = time.perf_counter()
-        res = simulate(model, st, n, solver=kind, bridge_length=s.bridge.length_m)
-        wall = time.perf_counter() - t0
-        tm = st.timing
-        z5 = np.zeros((model.n_ws, 5))
-        z22 = np.zeros((model.n_ws, 2, 2))
-        t_kernel = _median_call_s(lambda: _kernel(model, z5, z5, z22, z22, z5[:, 0], st.V))
-        f = np.zeros(model.structure.n)
-        integ = model.bridge_integrator
-        hist = integ.history(st.bridge)
-        t_trial = _median_call_s(lambda: integ.trial(st.bridge, f, hist))
-        it = tm["iterations"] / tm["steps"]
-        rows[name] = {"compile_s": t_compile, "wall_s": wall, "simulated_s": float(res.time_s[-1]),
-                      "realtime_factor": float(res.time_s[-1]) / wall, "steps": tm["steps"],
-                      "mean_iterations": it,
-                      "ms_per_step": 1e3 * wall / tm["steps"],
-                      "structure_ms_per_step": 1e3 * tm["structure_s"] / tm["steps"],
-                      "vehicle_contact_ms_per_step": 1e3 * tm["vehicle_contact_s"] / tm["steps"],
-                      "kernel_call_us": 1e6 * t_kernel, "bridge_trial_us": 1e6 * t_trial,
-                      "floor_ms_per_step": 1e3 * it * (t_kernel + t_trial),
-                      "n_structure_dof": cb.structure.n, "n_vehicle_dof": int(model.M.shape[1])}
-    rows["full_over_reduced"] = rows["full"]["wall_s"] / rows["reduced"]["wall_s"]
+    rows: dict = {}
+    extra: dict = {}
+    with threadpool_limits(limits=1):
+        floor = _machine_floor()
+        extra.update(floor)
+        for name, ov in RUNS.items():
+            if args.quick and name.startswith("refined"):
+                continue
+            s = load("sea-bridge-ship-impact", BASE + ov)
+            t0 = time.perf_counter()
+            cb, model, ex, st, n = compile_train(s)
+            build = time.perf_counter() - t0
+            if name.startswith("refined"):
+                n = int(REFINED_S / s.solver.dt_s)
+                st = initial_state(model, s.train.speed_m_s, 150.0)    # on the deck
+            step(model, ex, st.copy(), 1)                            # numba code loaded
+            res = simulate(model, ex, st, n)
+            d = st.diagnostics
+            rows[name] = {"n_structure_dof": cb.structure.n, "build_s": build,
+                          "simulated_s": float(res.time_s[-1] - res.time_s[0] + s.solver.dt_s),
+                          "wall_s": res.wall_time_s,
+                          "realtime_factor": n * s.solver.dt_s / res.wall_time_s,
+                          "us_per_step": 1e6 * res.wall_time_s / n,
+                          "iterations_per_step": d.mean_iterations,
+                          "relinearisations": d.tangent_updates, "halved_steps": d.halved_steps,
+                          "unconverged_steps": d.unconverged_steps}
+            if name == "reduced":
+                split = _split(model, ex, initial_state(model, s.train.speed_m_s,
+                                                        s.train.start_x_m), n // 2, floor)
+                extra["split"] = split
+                extra["new_excitation_ms"] = _new_excitation_ms(s, model)
+    extra["full_over_reduced"] = rows["full"]["wall_s"] / rows["reduced"]["wall_s"]
+    if "refined_full" in rows:
+        extra["refined_full_over_reduced"] = (rows["refined_full"]["us_per_step"]
+                                              / rows["refined_reduced"]["us_per_step"])
+    if not args.quick:
+        extra.update(_startup())
     if args.json:
-        print(json.dumps(rows, indent=2))
+        print(json.dumps({"runs": rows, **extra}, indent=2))
         return
-    print(f"case A, {args.coaches} coaches, 150 km/h, 40 MN barge, dt = {s.solver.dt_s} s")
-    cols = ("compile_s", "wall_s", "simulated_s", "realtime_factor", "steps", "mean_iterations",
-            "ms_per_step", "structure_ms_per_step", "vehicle_contact_ms_per_step",
-            "kernel_call_us", "bridge_trial_us", "floor_ms_per_step", "n_structure_dof",
-            "n_vehicle_dof")
-    print(f"{'':<30}" + "".join(f"{k:>17}" for k in RUNS))
+    print(f"case A, 150 km/h, 40 MN barge, dt = 1 ms, one BLAS thread")
+    cols = list(next(iter(rows.values())))
+    print(f"{'':<24}" + "".join(f"{k:>17}" for k in rows))
     for c in cols:
-        print(f"{c:<30}" + "".join(f"{rows[k][c]:>17.4g}" for k in RUNS))
-    print(f"full / reduced wall time: {rows['full_over_reduced']:.2f}x")
+        print(f"{c:<24}" + "".join(f"{rows[k][c]:>17.4g}" for k in rows))
+    sp = extra["split"]
+    it = rows["reduced"]["iterations_per_step"]
+    per_it = sp["point_response_us"] + sp["contact_us"] + sp["vehicle_us"]
+    print(f"\nreduced, 8 coaches, one step split (us, {sp['n_points']} rail points, "
+          f"{sp['n_modes']} modes, {it:.2f} iterations):")
+    print(f"  structure: preparation {sp['prepare_us']:.1f} + point response "
+          f"{sp['point_response_us']:.1f}/iteration")
+    print(f"  contact kernel {sp['contact_us']:.1f}/iteration; vehicle update "
+          f"{sp['vehicle_us']:.1f}/iteration")
+    print(f"  sum {sp['prepare_us'] + it * per_it:.0f} of {rows['reduced']['us_per_step']:.0f} "
+          f"measured (the rest: re-linearisations, bumpstops, bookkeeping)")
+    print(f"  linear-algebra floor at this machine's BLAS ({floor['gemv_GB_s']:.1f} GB/s, "
+          f"{floor['gemm_GFlop_s']:.1f} GFlop/s): {sp['floor_prepare_us']:.1f} + "
+          f"{sp['floor_iteration_us']:.1f}/iteration; structure at "
+          f"{(sp['prepare_us'] + it * sp['point_response_us']) / (sp['floor_prepare_us'] + it * sp['floor_iteration_us']):.1f}x it")
+    print(f"full / reduced wall time: {extra['full_over_reduced']:.2f}x")
+    if "refined_full_over_reduced" in extra:
+        print(f"refined ({rows['refined_full']['n_structure_dof']} dof) full / reduced per step: "
+              f"{extra['refined_full_over_reduced']:.1f}x")
+    print(f"new excitation (seed, force, onset) on a built model: {extra['new_excitation_ms']:.1f} ms")
+    if "startup_cold_s" in extra:
+        print(f"startup, fresh process to the first step: cold caches {extra['startup_cold_s']:.1f} s, "
+              f"warm {extra['startup_warm_s']:.1f} s")
 
 
 if __name__ == "__main__":

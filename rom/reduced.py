@@ -39,6 +39,11 @@ class ReducedStructure:
         self._C = phi.T @ (self.fe.C @ phi)
         self._K_lu = None
 
+    def __getstate__(self):
+        state = dict(self.__dict__)
+        state["_K_lu"] = None          # a SuperLU object: rebuilt where needed
+        return state
+
     @property
     def n(self) -> int:
         return self.basis.n_modes
@@ -107,6 +112,32 @@ class ModalReductor:
         self.static_correction = static_correction
 
     def reduce(self, full: FullOrderStructure, basis: ModalBasis | None = None) -> ReducedStructure:
+        """The reduced structure; the modal analysis is kept in the disk cache
+        (:mod:`ttb_env.cache`) under a hash of the FE mass and stiffness matrices, the
+        mode selection and the source of :mod:`rom.modal`."""
         if basis is None:
-            basis = modal_analysis(full.fe, n_modes=self.n_modes, cutoff_hz=self.cutoff_hz)
+            basis = cached_modal_analysis(full.fe, self.n_modes, self.cutoff_hz)
         return ReducedStructure(full, basis, self.static_correction)
+
+
+def cached_modal_analysis(fe, n_modes: int | None, cutoff_hz: float | None) -> ModalBasis:
+    """:func:`rom.modal.modal_analysis` through the disk cache."""
+    from ttb_env.cache import cached, digest
+
+    M, K = sp.csr_matrix(fe.M), sp.csr_matrix(fe.K)
+    key = digest([M.shape, M.data, M.indices, M.indptr, K.data, K.indices, K.indptr,
+                  n_modes, cutoff_hz], ("rom.modal",))
+
+    def build() -> dict:
+        b = modal_analysis(fe, n_modes=n_modes, cutoff_hz=cutoff_hz)
+        return {"frequencies_hz": b.frequencies_hz, "shapes": b.shapes,
+                "effective_mass_kg": b.effective_mass_kg,
+                "effective_mass_fraction": b.effective_mass_fraction,
+                "dominant": np.array(b.dominant, dtype=str),
+                "cutoff_hz": np.array(np.nan if b.cutoff_hz is None else b.cutoff_hz)}
+
+    a = cached("modal", key, build)
+    cut = float(a["cutoff_hz"])
+    return ModalBasis(a["frequencies_hz"], a["shapes"], a["effective_mass_kg"],
+                      a["effective_mass_fraction"], tuple(str(d) for d in a["dominant"]),
+                      None if np.isnan(cut) else cut)

@@ -5,7 +5,8 @@
 Runs the bundled case-A scenario (8 coaches, 150 km/h, 40 MN, defaults) for barge and
 bulb impacts on the new and worn profiles and writes, per run, the safety indices
 (processed and raw) and the coupling counters, with the commit of the code that
-computed them. ``tests/test_engine_reference.py`` compares the current step with it.
+computed them. The test record is made without the random irregularity
+(``--extra "track.irregularity='none'"``): see ``tests/test_engine_reference.py``. ``tests/test_engine_reference.py`` compares the current step with it.
 """
 from __future__ import annotations
 
@@ -23,7 +24,6 @@ RUNS = {
     "barge-worn": ["event.type='barge'", "contact.profile='worn'"],
     "bulb-worn": ["event.type='bulb'", "contact.profile='worn'"],
 }
-# every run: the synthesis method of the irregularity sample the record was made with
 COMMON = ["event.peak_force_MN=40", "train.speed_kmh=150"]
 
 
@@ -42,12 +42,15 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="tests/data/case_a_reference.json")
     ap.add_argument("--extra", nargs="*", default=[], help="overrides added to every run")
+    ap.add_argument("--only", nargs="*", default=None, help="run only these (names of RUNS)")
     args = ap.parse_args()
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True, check=True).stdout.strip()
     out = {"commit": commit, "scenario": "sea-bridge-ship-impact", "common": COMMON + args.extra,
            "runs": {}}
     for name, ov in RUNS.items():
+        if args.only is not None and name not in args.only:
+            continue
         summary = run_train(load("sea-bridge-ship-impact", COMMON + args.extra + ov)).summary
         t = summary["train"]
         out["runs"][name] = {"overrides": ov, "indices": indices(t),

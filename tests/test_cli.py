@@ -143,6 +143,9 @@ def test_run_train_json_out_and_plot(tmp_path, capsys):
     assert t["coupling"]["unconverged_steps"] == 0 and "tangent_updates" in t["coupling"]
     assert t["rail_support"] == {"model": "rigid"}
     assert t["exceedances"]["derailment_coefficient"]["limit"] == 1.2
+    # time accounting: stepping alone, the model build before it
+    assert s["simulated_time_s"] == pytest.approx(1.0, abs=1e-3)
+    assert 0 < s["wall_time_s"] and 0 < s["startup_s"] == s["build_time_s"]
     meta = json.loads((out / "train_histories.json").read_text())
     import numpy as np
     data = np.load(out / "train_histories.npz")

@@ -107,9 +107,9 @@ def test_state_copy_is_independent_and_restore_rewinds():
 
 
 def test_start_from_rest_and_accelerate_rebuilds_the_tangent_when_creep_switches_on():
-    # below v_min the kernel has no creep forces; a tangent cached there and reused just
-    # above it (same 0.1 m/s bin) made this run diverge at t = 0.28 s. The tangent now
-    # belongs to a speed bin and a creep regime: the run needs no halving at all
+    # a tangent cached below v_min and reused just above it made this run diverge at
+    # t = 0.28 s. The tangent now belongs to a speed bin (0.01 m/s below 2 m/s, where
+    # the creep stiffness goes with 1/V) and a creep regime: no halving at all
     from ttb_env.solver.engine import _workspace
     _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"))
     st = initial_state(m, 0.0, -100.0)            # at rest on rigid, level approach track
@@ -118,7 +118,11 @@ def test_start_from_rest_and_accelerate_rebuilds_the_tangent_when_creep_switches
     d = st.diagnostics
     assert d.unconverged_steps == 0 and d.halved_steps == 0
     assert _workspace(m).Kinv_key[0, 1] == 1.0    # the standstill tangent was dropped
-    assert np.abs(out.Q[0] / m.Q0[:, None] - 1).max() < 1e-3
+    # the traction moves load to the rear (tests/test_engine.py checks how much); the
+    # coach's weight stays where it is
+    Q = out.Q[0].sum(axis=1)
+    assert Q.sum() == pytest.approx(2 * m.Q0.sum(), rel=1e-3)
+    assert Q[0] < Q[1] and Q[2] < Q[3] and Q[:2].sum() < Q[2:].sum()
 
 
 def yang_yau_series(L, EI, m, ms, ks, v, n_modes=10, g=9.81):

@@ -274,7 +274,9 @@ def _run_train(args, scen, run) -> int:
         return 0
     s, t = run.summary, run.summary["train"]
     print(f"{s['scenario']}: {t['consist']} ({t['n_coaches']} coaches) at {t['speed_kmh']:g} km/h, "
-          f"{s['solver']} order, {s['simulated_time_s']:.3g} s simulated in {s['wall_time_s']:.3g} s")
+          f"{s['solver']} order, {s['simulated_time_s']:.3g} s simulated in {s['wall_time_s']:.3g} s "
+          f"({s['simulated_time_s'] / max(s['wall_time_s'], 1e-9):.2g}x real time; model built in "
+          f"{s['startup_s']:.2g} s)")
     if t.get("derailment"):
         d = t["derailment"]
         print(f"  DERAILMENT: wheelset {d['wheelset']} left the rail head at t = {d['time_s']:.3f} s "

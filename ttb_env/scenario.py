@@ -366,6 +366,9 @@ class SolverSpec:
     coupling_tol: float = spec(1e-4, lo=0, lo_open=True, hi=1e-1, unit="-",
                                doc="wheel-rail force tolerance of the coupling iteration, "
                                    "relative to the static wheel load")
+    deck_longitudinal_loads: bool = spec(True, doc="the deck carries the longitudinal "
+                                         "wheel-rail forces (braking, traction, creep); "
+                                         "false: as the solver before 0.2")
 
 
 @dataclass(frozen=True)

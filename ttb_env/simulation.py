@@ -264,18 +264,21 @@ def build_train_model(s: Scenario, solver: str | None = None, progress: bool = F
                             mu=s.contact.friction, fastsim=s.contact.creep == "fastsim",
                             tol=s.solver.coupling_tol,
                             contact_damping=s.contact.normal_damping_Ns_m,
-                            rail_support=s.track.support.build(), bridge_length_m=s.bridge.length_m)
+                            rail_support=s.track.support.build(), bridge_length_m=s.bridge.length_m,
+                            deck_longitudinal_loads=s.solver.deck_longitudinal_loads)
     return cb, model
 
 
-def excitation_for(s: Scenario, model, progress: bool = False):
+def excitation_for(s: Scenario, model, progress: bool = False, start_x_m: float | None = None):
     """The scenario's excitation on ``model``: its irregularity sample (seeded by
-    ``s.seed``, faded in from the train's start), its impact and thermal state."""
+    ``s.seed``, faded in from the train's start: ``start_x_m``, default
+    ``train.start_x_m``), its impact and thermal state."""
     from .solver.excitation import Excitation, Impact
     from .track import TrackIrregularity
 
-    x0, V = s.train.start_x_m, s.train.speed_m_s
-    t_run = run_length_s(s, model.train.length)
+    x0 = s.train.start_x_m if start_x_m is None else float(start_x_m)
+    V = s.train.speed_m_s
+    t_run = run_length_s(s, model.train.length) + max(s.train.start_x_m - x0, 0.0) / V
     with stage("track irregularity sample", progress):
         # the sample starts at the head's start position (so every wheel starts on level
         # track, in static equilibrium) and covers every position the head reaches
@@ -357,3 +360,22 @@ def run_train(s: Scenario, solver: str | None = None, progress: bool = False) ->
     if state.t_impact is not None:
         summary["event"]["impact_time_s"] = float(state.t_impact)
     return TrainRun(res, summary)
+
+
+def run(scenario: "str | Scenario", overrides=(), solver: str | None = None) -> dict:
+    """A pure run for campaigns: the JSON summary of ``scenario`` (a name, a path or a
+    :class:`Scenario`) with ``overrides`` (``["train.speed_kmh=120", ...]``), with BLAS
+    limited to one thread (one run per process; parallel runs go across processes).
+    The same arguments give the same summary (every random draw is seeded by the
+    scenario's ``seed``)."""
+    from threadpoolctl import threadpool_limits
+
+    from .scenario import load
+
+    s = scenario if isinstance(scenario, Scenario) else load(scenario, list(overrides))
+    if isinstance(scenario, Scenario) and overrides:
+        raise ScenarioError("run(): give overrides with a scenario name or path, not with a "
+                            "Scenario object (apply them when loading it)")
+    with threadpool_limits(limits=1):
+        out = run_train(s, solver) if s.train.enabled else run_bridge(s, solver)
+    return out.summary

@@ -29,7 +29,10 @@ centre to the contact point,
     xi_y = [(y' + r phi' - V psi) cos delta_t + (z' + e phi') sin delta_t] / V
     xi_sp = [psi' cos delta_t - (V/r0) sin delta_t] / V
 
-Tangential forces act only for ``V >= v_min`` (rolling-contact theory needs rolling).
+Creepages are slip velocities over the rolling speed; below ``v_min`` the divisor is
+held at ``v_min`` (and the rolling terms scale with ``V``), so a slow or standing wheel
+keeps its adhesion as a stiff viscous law that saturates at ``mu N``; at ``V >= v_min``
+this is Kalker's definition unchanged.
 """
 from __future__ import annotations
 
@@ -141,33 +144,37 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                                     used0 = True
                                 else:
                                     used1 = True
-                                for f in range(N_FIELDS):
-                                    buf[f] = (1.0 - ws) * tab[k0, s, p, f] + ws * tab[k0 + 1, s, qm, f]
-                                e = buf[3] - (y0 + ws * dy)
+                                ka, pa, kb, pb, wb = k0, p, k0 + 1, qm, ws
+                                y_at = y0 + ws * dy
                             else:
                                 # a patch that ends here fades out over the interval
                                 weight = 1.0 - ws
-                                for f in range(N_FIELDS):
-                                    buf[f] = tab[k0, s, p, f]
-                                e = buf[3] - y0
+                                ka, pa, kb, pb, wb = k0, p, k0, p, 0.0
+                                y_at = y0
                         else:
                             if (used0 if p == 0 else used1):
                                 continue
                             # a patch that starts at the next point fades in
                             weight = ws
-                            for f in range(N_FIELDS):
-                                buf[f] = tab[k0 + 1, s, p, f]
-                            e = buf[3] - (y0 + dy)
+                            ka, pa, kb, pb, wb = k0 + 1, p, k0 + 1, p, 0.0
+                            y_at = y0 + dy
                         if weight <= 0.0:
                             continue
+                        # the fields a patch needs, interpolated between (ka, pa) and
+                        # (kb, pb): the gap and angle first, the rest only in contact
+                        for f in (0, 1, 3):
+                            buf[f] = (1.0 - wb) * tab[ka, s, pa, f] + wb * tab[kb, s, pb, f]
+                        e = buf[3] - y_at
                         gap = buf[0]
                         delta = buf[1]
-                        r = buf[2]
                         approach = a0[i] + zc - z_rel + (phc - phi_rel) * e - gap
                         cdl = math.cos(delta)
                         dn = approach * cdl
                         if dn <= 0.0:
                             continue
+                        for f in (2, 4, 5, 6, 7, 8, 9):
+                            buf[f] = (1.0 - wb) * tab[ka, s, pa, f] + wb * tab[kb, s, pb, f]
+                        r = buf[2]
                         # cos is even and sin odd: the track-axis angle's are these
                         cdt = cdl
                         sdt = sgn * math.sin(delta)
@@ -185,15 +192,19 @@ def wheel_rail_forces(tab, z0, phi0, y_start, dy, r0, a0, e0, qw, vw, d, dv, psi
                                 continue
                         Fx = 0.0
                         Fy = 0.0
-                        if V >= v_min:
+                        if V > 0.0 or v_min > 0.0:
                             c13 = N ** (1.0 / 3.0)
                             a_ = buf[5] * c13
                             b_ = buf[6] * c13
-                            xi_x = -(r - r0) / r0 - psid * e / V - r * betad / V
+                            # slip velocities over the rolling speed, regularised below
+                            # v_min: a slow or standing wheel keeps adhesion (a stiff
+                            # viscous law saturating at mu N) instead of losing it
+                            Vd = max(V, v_min)
+                            xi_x = (-(r - r0) / r0 * V - psid * e - r * betad) / Vd
                             vy = yd_rel + r * phid_rel - V * psi_rel
                             vz = zd_rel + e * phid_rel
-                            xi_y = (vy * cdt + vz * sdt) / V
-                            xi_sp = (psid * cdt - V / r0 * sdt) / V
+                            xi_y = (vy * cdt + vz * sdt) / Vd
+                            xi_sp = (psid * cdt - V / r0 * sdt) / Vd
                             if use_fastsim:
                                 Fx, Fy, _ = fastsim_core(xi_x, xi_y, xi_sp, a_, b_, N, mu, G,
                                                          buf[7], buf[8], buf[9], n_fastsim)

@@ -40,7 +40,9 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from .geometry import ContactTable, contact_table
+import numpy as np
+
+from .geometry import ContactTable, Materials, contact_table
 from .profiles import Profile, rail_60e1, s1002_wheel, worn_wheel
 
 PAIRS = ("new", "worn", "mbench")
@@ -57,8 +59,28 @@ def profile_pair(name: str, r0: float = 0.46) -> tuple[Profile, Profile]:
     raise ValueError(f"contact.profile = {name!r}: must be one of {', '.join(PAIRS)}")
 
 
+_TABLE_ARRAYS = ("y", "z0", "phi0", "gap", "delta", "r", "Yc", "A", "B", "C_H", "a_coef",
+                 "b_coef", "C11", "C22", "C23")
+_TABLE_SOURCES = ("ttb_env.contact.geometry", "ttb_env.contact.hertz", "ttb_env.contact.creep",
+                  "ttb_env.contact.profiles")
+
+
 @lru_cache(maxsize=16)
 def named_table(name: str, r0: float = 0.46, y_max: float = 0.015, dy: float = 2e-5) -> ContactTable:
-    """Contact table of a named pair (built once per process)."""
+    """Contact table of a named pair: built once per process and kept in the disk cache
+    (:mod:`ttb_env.cache`) under a hash of both profiles, the table settings and the
+    source of the modules that compute it."""
+    from ..cache import cached, digest
+
     wheel, rail = profile_pair(name, r0)
-    return contact_table(wheel, rail, y_max=y_max, dy=dy, name=name)
+    mat = Materials()
+    key = digest([name, r0, y_max, dy, wheel.s, wheel.value, rail.s, rail.value,
+                  mat.E, mat.nu, mat.mu], _TABLE_SOURCES)
+
+    def build() -> dict:
+        t = contact_table(wheel, rail, y_max=y_max, dy=dy, name=name, materials=mat)
+        return {**{f: getattr(t, f) for f in _TABLE_ARRAYS}, "r0": np.array(t.r0)}
+
+    arr = cached("contact", key, build)
+    return ContactTable(**{f: arr[f] for f in _TABLE_ARRAYS}, r0=float(arr["r0"]),
+                        materials=mat, name=name)

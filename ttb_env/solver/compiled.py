@@ -53,6 +53,7 @@ class VehicleArrays(NamedTuple):
     C: np.ndarray
     K_eff: np.ndarray          # (n_lev, n_c, nd, nd) per step level dt / 2^level
     dts: np.ndarray            # (n_lev,) step of each level
+    long_load: np.ndarray      # (n_c, nd) generalised load per m/s^2 of train acceleration
     bump_rows: np.ndarray      # (n_c, n_bump, nd)
     bump_par: np.ndarray       # (n_c, 3): gap, travel, k
     ws_coach: np.ndarray       # (n_ws,)
@@ -85,6 +86,8 @@ class VehicleArrays(NamedTuple):
     beta: float
     tol: float
     max_iter: int
+    keep_tangents: bool        # keep re-linearised tangents from step to step
+    deck_long: bool            # the deck carries the longitudinal wheel-rail forces
 
 
 class ModalArrays(NamedTuple):
@@ -96,6 +99,7 @@ class ModalArrays(NamedTuple):
     elem_L: np.ndarray         # (ne,)
     x_end: float
     P: np.ndarray              # (ne, 2 rails, 4 powers, 2 comps, n) mode shapes at the rails
+    Px: np.ndarray             # (ne, 2, 4, n) their longitudinal component
     R: np.ndarray              # (ne, 2, 4, 2, n_piers) impact static residual at the rails
     pattern: np.ndarray        # (n, n_piers) generalised unit impact loads
     O: np.ndarray              # (3 n_s, n) sensor observation
@@ -125,6 +129,7 @@ class StateArrays(NamedTuple):
     ab: np.ndarray
     rail_force: np.ndarray     # (n_ws, 2, 2) load on the deck under each wheel
     contact_force: np.ndarray  # (n_ws, 2, 2) wheel-rail forces on the rails
+    long_force: np.ndarray     # (n_ws, 2) longitudinal wheel-rail force on each wheel
     count: np.ndarray          # int64 counters
     stat: np.ndarray           # float diagnostics
 
@@ -284,6 +289,14 @@ def bumpstop(dd, gap, travel, k_max):
 
 
 @njit(cache=True)
+def _rolling_weight(V, v_min):
+    """Share of the rolling equilibrium forces at speed ``V`` (1 from ``v_min`` on)."""
+    if V >= v_min:
+        return 1.0
+    return V / v_min
+
+
+@njit(cache=True)
 def contact_forces(veh, q, v, d_rail, v_rail, psi, V1, wk, F):
     """Wheel-rail forces for the vehicle state ``q, v`` over rails moving with
     ``d_rail, v_rail`` (plus the elastic rail deflection from the vehicle state). Fills
@@ -306,16 +319,20 @@ def contact_forces(veh, q, v, d_rail, v_rail, psi, V1, wk, F):
     wheel_rail_forces(veh.tab, veh.z0, veh.phi0, veh.y_start, veh.dy, veh.r0, veh.a0, veh.e0,
                       wk.qw, wk.vw, wk.d, wk.dv, psi, V1, veh.G, veh.mu, veh.v_min,
                       veh.fastsim, 20, veh.contact_damping, wk.gen, wk.wheel, wk.rl, wk.status)
-    ref = 1 if V1 >= veh.v_min else 0
+    # the equilibrium forces: standing, plus the spin-creep forces of rolling, which
+    # below v_min grow with the speed like the regularised creep law itself
+    wr = _rolling_weight(V1, veh.v_min)
     F[:] = 0.0
     for w in range(n_ws):
         c = veh.ws_coach[w]
         for k in range(5):
-            F[c, veh.ws_dofs[w, k]] = wk.gen[w, k] - veh.gen0[ref, w, k]
+            F[c, veh.ws_dofs[w, k]] = wk.gen[w, k] - ((1.0 - wr) * veh.gen0[0, w, k]
+                                                      + wr * veh.gen0[1, w, k])
         if n_r:
             for s in range(2):
                 for j in range(2):
-                    F[c, veh.rail_dofs[w, 2 * s + j]] = wk.rl[w, s, j] - veh.rl0[ref, w, s, j]
+                    F[c, veh.rail_dofs[w, 2 * s + j]] = wk.rl[w, s, j] - (
+                        (1.0 - wr) * veh.rl0[0, w, s, j] + wr * veh.rl0[1, w, s, j])
 
 
 @njit(cache=True)
@@ -414,9 +431,10 @@ def tangent_inverse(veh, level, coaches, q, v, d_rail, v_rail, psi, V1, out):
 @njit(cache=True)
 def equilibrium_tangent(veh, level, V1, wk):
     """The cached equilibrium tangent of this level for speed ``V1`` (rebuilt when the
-    speed changes by 0.1 m/s or crosses ``v_min``, where the creep forces switch on);
-    returns whether it was rebuilt."""
-    key = round(V1, 1)
+    speed changes by 0.1 m/s, 0.01 m/s below 2 m/s, or crosses ``v_min``, where the
+    creep law's regularisation ends); returns whether it was rebuilt."""
+    # the creep stiffness goes with 1/V: finer speed bins at low speed
+    key = round(V1, 2) if V1 < 2.0 else round(V1, 1)
     creep = 1.0 if V1 >= veh.v_min else 0.0
     if wk.Kinv_key[level, 0] == key and wk.Kinv_key[level, 1] == creep:
         return False
@@ -462,7 +480,7 @@ def _vehicle_rates(q1, q, v, a, a_h, c0, dt, g_, a1, v1):
 
 
 @njit(cache=True)
-def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge):
+def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge, accel):
     """The coupling iteration of one step (see :mod:`ttb_env.solver.engine`); leaves the
     vehicle iterate in ``wk.q1, v1, a1`` and the forces in ``wk.rail_force``,
     ``wk.contact``, ``wk.wheel``. Returns a status code; ``wk.out_int`` holds the
@@ -490,19 +508,20 @@ def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge):
     wk.rail_force[:] = st.rail_force
     wk.contact[:] = st.contact_force
     Kinv = wk.Kinv[level]
-    # True: the coach iterates on its re-linearised tangent. At the run's step a coach
-    # keeps the last one from step to step (the contact state changes little over a
-    # step, so it stays a better tangent than equilibrium while a wheel is on its
-    # flange); at the finer steps of a halved step each step starts from equilibrium.
+    # True: the coach iterates on its re-linearised tangent. With keep_tangents a coach
+    # keeps the last one from step to step at the run's step (the contact state changes
+    # little over a step, so it stays a better tangent than equilibrium while a wheel
+    # is on its flange); otherwise, and at the finer steps of a halved step, every step
+    # starts from equilibrium.
     use = wk.use_it[level]
     Kit = wk.Kinv_it[level]
-    if level > 0:
+    if level > 0 or not veh.keep_tangents:
         use[:] = False
     use_prev = np.zeros(n_c, np.bool_)
     redo = np.zeros(n_c, np.bool_)
     dFc = np.zeros(n_c)
     tol_N = veh.tol * veh.Q0.max()
-    ref = 1 if V1 >= veh.v_min else 0
+    wr = _rolling_weight(V1, veh.v_min)
     dF = np.inf
     dF_prev = np.inf
     last_tangent = 0
@@ -547,7 +566,7 @@ def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge):
         for c in range(n_c):
             wk.R[c] = np.dot(veh.K_eff[level, c], wk.q1[c])
             for k in range(nd):
-                wk.R[c, k] += wk.r_hist[c, k] - wk.F[c, k]
+                wk.R[c, k] += wk.r_hist[c, k] - wk.F[c, k] - accel * veh.long_load[c, k]
             wk.dq[c] = np.dot(Kit[c] if use[c] else Kinv[c], wk.R[c])
             for k in range(nd):
                 wk.q1[c, k] -= omega * wk.dq[c, k]
@@ -571,7 +590,8 @@ def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge):
                         # the deck carries the pad forces: static share plus the
                         # support's response
                         r = veh.rail_dofs[w, 2 * s + j]
-                        ld = (veh.rl0[ref, w, s, j] + veh.sup_k[j] * wk.q1[c, r]
+                        ld = ((1.0 - wr) * veh.rl0[0, w, s, j] + wr * veh.rl0[1, w, s, j]
+                              + veh.sup_k[j] * wk.q1[c, r]
                               + veh.sup_c[j] * wk.v1[c, r])
                         dFc[c] = max(dFc[c], abs(ld - wk.rail_force[w, s, j]))
                         wk.rail_force[w, s, j] = ld
@@ -623,6 +643,9 @@ def commit_vehicles(veh, st, wk, it, t1, s1, V1):
     st.a[:] = wk.a1
     st.rail_force[:] = wk.rail_force
     st.contact_force[:] = wk.contact
+    for w in range(st.long_force.shape[0]):
+        for s_ in range(2):
+            st.long_force[w, s_] = wk.wheel[w, s_, 3]
     st.scal[T] = t1
     st.scal[S] = s1
     st.scal[V] = V1
@@ -679,7 +702,6 @@ def modal_prepare(veh, mb, ex, st, wk, level, accel):
     if amp != 0.0:
         for i in range(n):
             wk.hist[i] += mb.pattern[i, ex.pier] * amp
-    wk.u_free[:] = np.dot(mb.Kinv[level], wk.hist)
     wk.vconst[:] = (1.0 - gb / bb) * vv + dt * (1.0 - 0.5 * gb / bb) * aa - c1 * u
     # mode shapes at the rails of the wheelsets on the deck (cubic in the local s)
     P = mb.P
@@ -698,12 +720,22 @@ def modal_prepare(veh, mb, ex, st, wk, level, accel):
                 for m in range(n):
                     Bi[m] = P0[m] + sl * P1[m] + s2 * P2[m] + s3 * P3[m]
                     Bxi[m] = (P1[m] + 2.0 * sl * P2[m] + 3.0 * s2 * P3[m]) / L
+                if j == 0:
+                    # the longitudinal wheel-rail force of the last step loads the deck
+                    # (explicitly: the deck's longitudinal motion does not reach the
+                    # contact, and the force changes slowly)
+                    fx = -st.long_force[wk.on[p], s] if veh.deck_long else 0.0
+                    if fx != 0.0:
+                        Q0_, Q1_, Q2_, Q3_ = mb.Px[e, s, 0], mb.Px[e, s, 1], mb.Px[e, s, 2], mb.Px[e, s, 3]
+                        for m in range(n):
+                            wk.hist[m] += fx * (Q0_[m] + sl * Q1_[m] + s2 * Q2_[m] + s3 * Q3_[m])
                 r = 0.0
                 if amp != 0.0 and mb.R.shape[4]:
                     k = ex.pier
                     r = (mb.R[e, s, 0, j, k] + sl * mb.R[e, s, 1, j, k] + s2 * mb.R[e, s, 2, j, k]
                          + s3 * mb.R[e, s, 3, j, k]) * amp
                 wk.resid[i] = r
+    wk.u_free[:] = np.dot(mb.Kinv[level], wk.hist)
     n_pts = 4 * n_on
     if n_on:
         wk.Bu0[:n_pts] = np.dot(wk.B[:n_pts], wk.u_free)
@@ -750,7 +782,7 @@ def modal_step(veh, mb, ex, st, wk, level, accel, commit_unconverged, sens_d, se
     scal0 = st.scal.copy()
     n_on, V1, t1, s1, amp, c1b = modal_prepare(veh, mb, ex, st, wk, level, accel)
     equilibrium_tangent(veh, level, V1, wk)
-    status = iterate(MODAL, veh, mb, level, st, wk, n_on, V1, c1b)
+    status = iterate(MODAL, veh, mb, level, st, wk, n_on, V1, c1b, accel)
     it = wk.out_int[0]
     if status == OK or (status == NOT_CONVERGED and commit_unconverged):
         bs = modal_commit(mb, ex, st, wk, level, n_on, t1, amp, sens_d, sens_a)

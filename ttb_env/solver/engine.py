@@ -83,8 +83,8 @@ def _workspace(model: Model) -> WorkArrays:
 def _dummy_modal() -> ModalArrays:
     z1, z2 = np.zeros(1), np.zeros((1, 1))
     return ModalArrays(z2, z2, np.zeros((1, 1, 1)), z1, z1, z1, 0.0, np.zeros((1, 2, 4, 2, 1)),
-                       np.zeros((1, 2, 4, 2, 0)), np.zeros((1, 0)), np.zeros((0, 1)),
-                       np.zeros((0, 0)))
+                       np.zeros((1, 2, 4, 1)), np.zeros((1, 2, 4, 2, 0)), np.zeros((1, 0)),
+                       np.zeros((0, 1)), np.zeros((0, 0)))
 
 
 @dataclass
@@ -166,6 +166,11 @@ def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverge
         coef, dcoef, idx = model.sampler.sample(xp, offs, slope=True)
         B = op.point_operator(coef[:, 1:3, :], idx)
         Bx = op.point_operator(dcoef[:, 1:3, :], idx)
+        # the longitudinal wheel-rail forces of the last step load the deck (as in the
+        # compiled modal step)
+        if veh.deck_long:
+            B_long = op.point_operator(coef[:, 0:1, :], idx)
+            u_free = lu.solve(hist - B_long.T @ sa.long_force[on].reshape(-1))
         W = lu.solve(np.asarray(B.T.todense()))                # (n, 4 n_on)
         n_p = 4 * n_on
         wk.G[:n_p * n_p] = np.asarray(B @ W).ravel()
@@ -174,7 +179,8 @@ def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverge
         wk.Bxu0[:n_p] = Bx @ u_free
         wk.Bvc[:n_p] = B @ vconst
     cc.equilibrium_tangent(veh, level, V1, wk)
-    status = cc.iterate(cc.COMPLIANCE, veh, _dummy_modal(), level, sa, wk, n_on, V1, c1)
+    status = cc.iterate(cc.COMPLIANCE, veh, _dummy_modal(), level, sa, wk, n_on, V1, c1,
+                        float(accel))
     it = int(wk.out_int[0])
     if status == cc.OK or (status == cc.NOT_CONVERGED and commit_unconverged):
         u1 = u_free + (W @ wk.fvec[:4 * n_on] if n_on else 0.0)
@@ -209,6 +215,13 @@ def _advance(model: Model, ex, st: State, level: int, accel: float, sens_d, sens
     """A step at ``level``, halved where it fails; returns whether every part converged
     (raises where a divergence or derailment persists at the finest level)."""
     status = _one(model, ex, st, level, accel, sens_d, sens_a)
+    use = _workspace(model).use_it[level]
+    if status != cc.OK and use.any():
+        # a tangent kept from an earlier step may no longer fit (a wheel that has left
+        # its flange): the step is tried again from the equilibrium tangents before it
+        # is halved
+        use[:] = False
+        status = _one(model, ex, st, level, accel, sens_d, sens_a)
     if status == cc.OK:
         return True
     if level == MAX_HALVINGS:

@@ -65,7 +65,7 @@ class Excitation:
     irregularity: TrackIrregularity | None = None
     impact: Impact | None = None
     thermal_scale: float = 0.0
-    _arrays: dict = field(default_factory=dict, repr=False, compare=False)
+    _arrays: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def arrays(self, model) -> ExcitationArrays:
         """The arrays the compiled step reads (built once per model)."""

@@ -28,7 +28,7 @@ from ..bridge.sampler import DeckSampler
 from ..contact.geometry import ContactTable
 from ..contact.kernel import pack_table, static_approach, wheel_rail_forces
 from ..track.rail_support import RailSupport, augment
-from ..vehicle.model import PITCH, Train
+from ..vehicle.model import PITCH, Train, longitudinal_loads
 from .bridge_only import SensorSet
 from .compiled import ModalArrays, VehicleArrays
 from .structure import StructureOperator
@@ -86,7 +86,7 @@ class Model:
     impact: ImpactLoads | None = None
     thermal: dict | None = None
     bridge_length_m: float = 0.0
-    _lazy: dict = field(default_factory=dict, repr=False, compare=False)
+    _lazy: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def __getstate__(self):
         state = dict(self.__dict__)
@@ -120,12 +120,12 @@ class Model:
     def with_solver(self, **changes) -> "Model":
         """The same model with other solver settings (``tol``, ``max_iter``,
         ``fastsim``, ``mu``, ``contact_damping``); its caches start empty."""
-        allowed = {"tol", "max_iter", "fastsim", "mu", "contact_damping"}
+        allowed = {"tol", "max_iter", "fastsim", "mu", "contact_damping", "keep_tangents"}
         bad = set(changes) - allowed
         if bad:
             raise ValueError(f"with_solver: {sorted(bad)[0]!r} is not a solver setting; "
                              f"allowed: {', '.join(sorted(allowed))}")
-        return replace(self, veh=self.veh._replace(**changes), _lazy={})
+        return replace(self, veh=self.veh._replace(**changes))
 
     def bridge_lu(self, level: int):
         """Sparse LU of the full-order bridge's Newmark effective matrix at the step of
@@ -155,6 +155,7 @@ def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sen
     ne = sampler.elems.size
     r = np.asarray(rail_offsets, float)
     P = np.zeros((ne, 2, 4, 2, n))
+    Px = np.zeros((ne, 2, 4, n))
     res = impact.residual if impact is not None and impact.residual is not None else None
     n_res = 0 if res is None else res.shape[1]
     R = np.zeros((ne, 2, 4, 2, n_res))
@@ -164,9 +165,10 @@ def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sen
         off[1, 0], off[1, 2] = r[s, 2], -r[s, 0]
         off[2, 0], off[2, 1] = -r[s, 1], r[s, 0]
         for m in range(4):
-            coef = (sampler._U[:, m] - off @ sampler._Th[:, m]) * sampler.mask[:, None, :]
-            coef = coef[:, 1:3, :]                                 # lateral, vertical
+            full = (sampler._U[:, m] - off @ sampler._Th[:, m]) * sampler.mask[:, None, :]
+            coef = full[:, 1:3, :]                                 # lateral, vertical
             P[:, s, m] = np.einsum("ecj,ejm->ecm", coef, phi[sampler.idx])
+            Px[:, s, m] = np.einsum("ej,ejm->em", full[:, 0, :], phi[sampler.idx])
             if n_res:
                 R[:, s, m] = np.einsum("ecj,ejp->ecp", coef, res[sampler.idx])
     M, C, K = (np.ascontiguousarray(np.asarray(a, float)) for a in (structure.M, structure.C, structure.K))
@@ -177,7 +179,7 @@ def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sen
     pattern = (np.ascontiguousarray(impact.generalised) if impact is not None
                else np.zeros((n, 0)))
     return ModalArrays(M, C, Kinv, dts, sampler.x0.copy(), sampler.L.copy(), sampler.x_end,
-                       P, R, pattern, O, np.ascontiguousarray(O_res))
+                       P, Px, R, pattern, O, np.ascontiguousarray(O_res))
 
 
 def build_model(train: Train, table: ContactTable, structure: StructureOperator,
@@ -186,12 +188,16 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
                 mu: float = 0.3, fastsim: bool = False, tol: float = 1e-4,
                 gamma: float = 0.6, contact_damping: float = 0.0,
                 rail_support: RailSupport | None = None, max_iter: int = 30,
+                keep_tangents: bool = True, deck_longitudinal_loads: bool = True,
                 v_min: float = 0.1, bridge_length_m: float = 0.0) -> Model:
     """Assemble the coupled model from its parts.
 
     ``rail_support``: an elastic rail under every wheel (four rail dofs per wheelset
     appended to its vehicle, see :mod:`ttb_env.track.rail_support`); ``None``: the rail
-    heads follow the deck rigidly. The vehicles' Newmark uses ``gamma`` (0.6 by
+    heads follow the deck rigidly. ``deck_longitudinal_loads``: the deck carries the
+    longitudinal wheel-rail forces of the last step (False: as before 0.2, when it did
+    not). ``keep_tangents``: a coach keeps its re-linearised contact tangent from step
+    to step (False: every step starts from equilibrium). The vehicles' Newmark uses ``gamma`` (0.6 by
     default) with ``beta = (gamma + 1/2)^2 / 4``: it damps the wheelset modes on the
     Hertz contact (100-200 Hz, unresolved at dt ~ 1 ms) and the body modes (1-10 Hz)
     only by ``(gamma - 1/2) omega dt / 2``.
@@ -214,6 +220,7 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
     nd = M.shape[1]
     bump = np.ascontiguousarray(np.array([np.pad(c.bump_rows, ((0, 0), (0, nd - c.n_dof)))
                                           for c in coaches], float))
+    long_load = np.array([np.pad(longitudinal_loads(c), (0, nd - c.n_dof)) for c in coaches])
     bump_par = np.array([c.bump_par for c in coaches], float)
     Q0 = train.static_wheel_loads
     a0 = static_approach(table, Q0)
@@ -229,7 +236,7 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
     sup_c = rail_support.damping_Ns_m if rail_support is not None else np.zeros(2)
     veh = VehicleArrays(
         M=M, K=K, C=C, K_eff=np.array([_effective(M, C, K, gamma, beta, h) for h in dts]),
-        dts=dts, bump_rows=bump, bump_par=bump_par, ws_coach=ws_coach, ws_dofs=ws_dofs,
+        dts=dts, long_load=long_load, bump_rows=bump, bump_par=bump_par, ws_coach=ws_coach, ws_dofs=ws_dofs,
         contact_dofs=np.ascontiguousarray(np.hstack([ws_dofs, rail_dofs])), rail_dofs=rail_dofs,
         sup_k=np.asarray(sup_k, float), sup_c=np.asarray(sup_c, float), bounded=bounded,
         ws_offsets=train.wheelset_offsets.astype(float), head_coach_x=float(train.coach_x[0]),
@@ -240,7 +247,8 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
         y_start=float(table.y[0]), dy=float(table.y[1] - table.y[0]), r0=float(table.r0),
         e0=float(table.e0), G=float(table.materials.G), mu=float(mu), v_min=float(v_min),
         fastsim=bool(fastsim), contact_damping=float(contact_damping), gamma=float(gamma),
-        beta=float(beta), tol=float(tol), max_iter=int(max_iter))
+        beta=float(beta), tol=float(tol), max_iter=int(max_iter),
+        keep_tangents=bool(keep_tangents), deck_long=bool(deck_longitudinal_loads))
     # reference (equilibrium) wheel-rail forces on level rigid track, standing and
     # rolling: rolling adds the spin-creep forces, which do not depend on the speed
     # (xi_sp = -sin(delta)/r0), so q = 0 is an equilibrium at any constant speed

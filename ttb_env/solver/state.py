@@ -114,12 +114,13 @@ def initial_state(model, speed_m_s: float, start_x_m: float) -> State:
     excitation fades its irregularity in from where the run starts."""
     veh = model.veh
     n_c, nd = veh.M.shape[:2]
-    ref = 1 if speed_m_s >= veh.v_min else 0
-    rl = veh.rl0[ref].copy()
+    wr = 1.0 if speed_m_s >= veh.v_min else speed_m_s / veh.v_min
+    rl = (1.0 - wr) * veh.rl0[0] + wr * veh.rl0[1]
     n_b = model.structure.n
     arrays = StateArrays(
         scal=np.array([0.0, float(start_x_m), float(speed_m_s), np.nan]),
         q=np.zeros((n_c, nd)), v=np.zeros((n_c, nd)), a=np.zeros((n_c, nd)),
         ub=np.zeros(n_b), vb=np.zeros(n_b), ab=np.zeros(n_b),
-        rail_force=rl, contact_force=rl.copy(), count=np.zeros(6, np.int64), stat=np.zeros(1))
+        rail_force=rl, contact_force=rl.copy(),
+        long_force=np.zeros((veh.ws_coach.size, 2)), count=np.zeros(6, np.int64), stat=np.zeros(1))
     return State(arrays)

@@ -213,3 +213,41 @@ def build_train(name: str, n_coaches: int | None = None) -> Train:
         raise ValueError(f"train.consist = {name!r}: must be one of {', '.join(TRAINS)}")
     names = TRAINS[name][: n_coaches or None]
     return train_of([build_coach(COACHES[n]) for n in names], name)
+
+
+def longitudinal_loads(coach: CoachModel) -> np.ndarray:
+    """(n_dof,) generalised forces on a coach per unit longitudinal acceleration of the
+    train (N or N m per m/s^2; braking is a negative acceleration).
+
+    The speed is prescribed, so the bodies have no longitudinal dof; what a traction or
+    brake force does to the wheel loads comes from the moments of the longitudinal
+    forces that carry each body's inertia, applied where they act: the car body is
+    pulled at each bogie pivot (secondary-suspension height ``h_s``) by half its
+    inertia, each bogie by that reaction and by its wheelsets at axle height, and each
+    wheelset's brake (or traction) torque, which makes the rail supply the wheelset's
+    share of the force through longitudinal creep, reacts on its bogie frame. The
+    wheelset torque covers its own spin inertia too (``I_w a / r0``). A vehicle without
+    parameters (the generic verification vehicles) gets no load.
+    """
+    g = np.zeros(coach.n_dof)
+    p = coach.params
+    if p is None:
+        return g
+    r0 = p.wheel_radius
+    I_spin = p.I_w[1]
+    cg = [np.array([coach.body_x[b], 0.0, coach.body_z[b]]) for b in range(N_BODIES)]
+
+    def add(body: int, point, fx: float) -> None:
+        g[NDOF_BODY * body:NDOF_BODY * (body + 1)] += point_matrix(np.asarray(point) - cg[body])[0] * fx
+
+    share = p.m_c / 4 + p.m_b / 2                        # what a wheelset passes to its bogie
+    for bogie, wheelsets in ((1, (3, 4)), (2, (5, 6))):
+        pivot = (coach.body_x[bogie], 0.0, p.h_s)
+        add(0, pivot, p.m_c / 2)
+        add(bogie, pivot, -p.m_c / 2)
+        for w in wheelsets:
+            add(bogie, (coach.body_x[w], 0.0, r0), share)
+            torque = r0 * (share + p.m_w) + I_spin / r0  # the brake's, per unit a
+            g[NDOF_BODY * bogie + PITCH] -= torque        # its reaction on the frame
+            g[NDOF_BODY * w + PITCH] += torque - I_spin / r0
+    return g
