@@ -8,8 +8,9 @@ thread):
 - ``reduced``: 8 coaches, modal bridge (the default), a whole crossing;
 - ``reduced_2c``: 2 coaches; ``reduced_elastic``: 8 coaches on elastic rails;
 - ``full``: 8 coaches, full-order bridge (point compliance by sparse solves);
-- ``refined_reduced`` / ``refined_full``: the bridge meshed at 0.25 m (10k+ dof), the
-  first 2 s of the crossing, for the ROM / full-order speed ratio on a large model.
+- ``refined_reduced`` / ``refined_full``: the bridge meshed finer (deck 0.3 m, piers
+  0.5 m: 10k+ dof), the first 3 s of the crossing (the head 125 m onto the deck), for
+  the ROM / full-order speed ratio on a large model.
 
 For each: real-time factor (simulated / wall time of the stepping), microseconds per
 step, iterations per step, contact re-linearisations. For ``reduced`` the step is also
@@ -17,9 +18,9 @@ split into its parts, each timed in a compiled loop (median of 5 x 400 calls) on
 state half-way through the crossing: the bridge's per-step preparation (deck points,
 Newmark history, free response), and per iteration the structure's point response,
 the contact kernel and the vehicle update. The linear algebra of a step is set against
-what this machine's BLAS reaches on a large matrix-vector product (memory-bound) and a
-matrix product (compute-bound), measured in the same run: the ratio says how far the
-step is from that floor.
+what this machine's BLAS reaches, measured in the same run: a matrix-vector product on
+a cache-resident 1 MB matrix (the working set of a step is ~0.5 MB) for the bandwidth,
+a matrix product for the flop rate; the larger of the two bounds is the floor.
 
 Startup: a fresh process building the model (imports, bridge, contact table, modal
 basis, numba code) with empty caches (``cold``) and again with them filled (``warm``),
@@ -46,11 +47,12 @@ from ttb_env.solver import initial_state, simulate, step
 from ttb_env.solver.engine import _workspace
 
 BASE = ["event.type='barge'", "event.peak_force_MN=40"]
+REFINE = ["bridge.deck.element_length_m=0.3", "bridge.pier.element_length_m=0.5"]
 RUNS = {"reduced": [], "reduced_2c": ["train.n_coaches=2"],
         "reduced_elastic": ["track.support.model='elastic'"], "full": ["solver.kind='full'"],
-        "refined_reduced": ["bridge.element_length_m=0.25"],
-        "refined_full": ["bridge.element_length_m=0.25", "solver.kind='full'"]}
-REFINED_S = 2.0
+        "refined_reduced": REFINE,
+        "refined_full": REFINE + ["solver.kind='full'"]}
+REFINED_S = 3.0
 
 
 @njit
@@ -93,17 +95,19 @@ def _median_us(fn, *args, k: int = 400) -> float:
     return 1e6 * float(np.median(out))
 
 
+@njit
+def _loop_gemv(k, A, x, y):
+    for _ in range(k):
+        y[:] = np.dot(A, x)
+
+
 def _machine_floor() -> dict:
-    """Achieved memory bandwidth (large gemv) and flop rate (gemm) on one thread."""
-    A = np.random.default_rng(0).random((4000, 4000))
-    x = np.ones(4000)
+    """Achieved bandwidth on a cache-resident gemv and flop rate (gemm), one thread."""
+    A = np.random.default_rng(0).random((360, 360))               # 1 MB
+    x, y = np.ones(360), np.zeros(360)
     B = np.random.default_rng(1).random((600, 600))
+    bw = A.nbytes / (_median_us(_loop_gemv, A, x, y, k=2000) * 1e-6)
     t = []
-    for _ in range(5):
-        t0 = time.perf_counter()
-        A @ x
-        t.append(time.perf_counter() - t0)
-    bw = A.nbytes / np.median(t)
     t = []
     for _ in range(5):
         t0 = time.perf_counter()
@@ -176,6 +180,7 @@ def _new_excitation_ms(s, model) -> float:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip the refined model and startup")
+    ap.add_argument("--no-startup", action="store_true", help="skip the startup timing")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
     rows: dict = {}
@@ -192,7 +197,6 @@ def main() -> None:
             build = time.perf_counter() - t0
             if name.startswith("refined"):
                 n = int(REFINED_S / s.solver.dt_s)
-                st = initial_state(model, s.train.speed_m_s, 150.0)    # on the deck
             step(model, ex, st.copy(), 1)                            # numba code loaded
             res = simulate(model, ex, st, n)
             d = st.diagnostics
@@ -203,7 +207,8 @@ def main() -> None:
                           "us_per_step": 1e6 * res.wall_time_s / n,
                           "iterations_per_step": d.mean_iterations,
                           "relinearisations": d.tangent_updates, "halved_steps": d.halved_steps,
-                          "unconverged_steps": d.unconverged_steps}
+                          "unconverged_steps": d.unconverged_steps,
+                          "derailed": int(res.derailment is not None)}
             if name == "reduced":
                 split = _split(model, ex, initial_state(model, s.train.speed_m_s,
                                                         s.train.start_x_m), n // 2, floor)
@@ -213,7 +218,7 @@ def main() -> None:
     if "refined_full" in rows:
         extra["refined_full_over_reduced"] = (rows["refined_full"]["us_per_step"]
                                               / rows["refined_reduced"]["us_per_step"])
-    if not args.quick:
+    if not (args.quick or args.no_startup):
         extra.update(_startup())
     if args.json:
         print(json.dumps({"runs": rows, **extra}, indent=2))
