@@ -121,7 +121,8 @@ def transient(scen, force, dt, duration, impact_node, record_nodes):
     """Newmark (average acceleration) response to ``force(t)`` (N, global +y) at
     ``impact_node``; returns ``(t, {node: uy history})``."""
     o = _ops()
-    alpha, beta = scen.bridge.damping.coefficients()
+    from ttb_env.bridge.damping import rayleigh_coefficients
+    alpha, beta = rayleigh_coefficients(scen.bridge.damping)
     o.rayleigh(alpha, beta, 0.0, 0.0)
     n = int(round(duration / dt))
     t = np.arange(n + 1) * dt

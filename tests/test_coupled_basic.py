@@ -84,7 +84,7 @@ def test_a_step_that_does_not_converge_is_redone_in_halves_from_its_start():
     ex = NONE.arrays(m)
     for _ in range(4):
         assert _one(m, ex, ref, 2, 0.0, sd, sa) == 1              # not converged, committed
-    assert st.t == pytest.approx(ref.t, abs=1e-12) and st.s == pytest.approx(ref.s)
+    assert st.t == pytest.approx(ref.t, abs=1e-12) and st.head_x_m == pytest.approx(ref.head_x_m)
     np.testing.assert_allclose(st.q, ref.q, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(st.bridge_u, ref.bridge_u, rtol=1e-12, atol=1e-18)
     np.testing.assert_allclose(out.Q[0], step(m, NONE, ref, 0).Q[0], rtol=1e-12)

@@ -96,13 +96,6 @@ class DampingSpec:
     zeta1: float = spec(0.02, lo=0.0, hi=1.0, unit="-", doc="damping ratio at f1")
     zeta2: float = spec(0.02, lo=0.0, hi=1.0, unit="-", doc="damping ratio at f2")
 
-    def coefficients(self) -> tuple[float, float]:
-        """(alpha 1/s, beta s)."""
-        if self.mode == "coefficients":
-            return self.alpha_1_s, self.beta_s
-        from .bridge.damping import rayleigh_from_frequencies
-        return rayleigh_from_frequencies(self.f1_hz, self.f2_hz, self.zeta1, self.zeta2)
-
 
 @dataclass(frozen=True)
 class BridgeSpec:

@@ -6,6 +6,7 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 import scipy.sparse as sp
@@ -294,16 +295,26 @@ def excitation_for(s: Scenario, model, progress: bool = False, start_x_m: float 
     return Excitation(irr, impact, 1.0 if e.type == "thermal" else 0.0)
 
 
-def compile_train(s: Scenario, solver: str | None = None, progress: bool = False):
+class TrainSetup(NamedTuple):
+    """Everything a train run of a scenario starts from (see :func:`compile_train`)."""
+
+    bridge: CompiledBridge
+    model: object             # ttb_env.solver.Model
+    excitation: object        # ttb_env.solver.Excitation
+    state: object             # ttb_env.solver.State, at the scenario's start
+    n_steps: int              # steps of the scenario's run length
+
+
+def compile_train(s: Scenario, solver: str | None = None, progress: bool = False) -> TrainSetup:
     """Model, excitation, initial state and run length (steps) of a train scenario
-    (``progress``: report each build stage on stderr):
-    ``(CompiledBridge, Model, Excitation, State, n_steps)``."""
+    (``progress``: report each build stage on stderr)."""
     from .solver.state import initial_state
 
     cb, model = build_train_model(s, solver, progress)
     ex = excitation_for(s, model, progress)
     n_steps = int(math.ceil(run_length_s(s, model.train.length) / s.solver.dt_s - 1e-9))
-    return cb, model, ex, initial_state(model, s.train.speed_m_s, s.train.start_x_m), n_steps
+    return TrainSetup(cb, model, ex, initial_state(model, s.train.speed_m_s, s.train.start_x_m),
+                      n_steps)
 
 
 @dataclass

@@ -16,9 +16,13 @@ from __future__ import annotations
 
 import math
 from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
-from ..scenario import BridgeSpec, SectionSpec
+from .damping import rayleigh_coefficients
 from .model import BeamSection, FrameBuilder, FrameModel
+
+if TYPE_CHECKING:      # the builders read the validated tables; they do not import the schema
+    from ..scenario import BridgeSpec, SectionSpec
 
 DECK = "deck"
 X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
@@ -107,6 +111,6 @@ def build_frame(spec: BridgeSpec, pier_points: dict[int, list[float]] | None = N
 def build_bridge(spec: BridgeSpec, pier_points: dict[int, list[float]] | None = None,
                  deck_points: Iterable[float] = ()) -> FrameModel:
     """Assembled :class:`FrameModel` of a scenario bridge (see :func:`build_frame`)."""
-    alpha, beta = spec.damping.coefficients()
+    alpha, beta = rayleigh_coefficients(spec.damping)
     return build_frame(spec, pier_points, deck_points).assemble(
         alpha, beta, lumped_mass=spec.mass == "lumped")

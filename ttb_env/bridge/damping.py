@@ -21,3 +21,11 @@ def rayleigh_ratio(alpha: float, beta: float, f_hz: float) -> float:
     """Damping ratio of the Rayleigh law at frequency ``f_hz``."""
     w = 2 * math.pi * f_hz
     return alpha / (2 * w) + beta * w / 2
+
+
+def rayleigh_coefficients(spec) -> tuple[float, float]:
+    """(alpha 1/s, beta s) of a ``[bridge.damping]`` table (given directly, or from two
+    frequencies and damping ratios)."""
+    if spec.mode == "coefficients":
+        return spec.alpha_1_s, spec.beta_s
+    return rayleigh_from_frequencies(spec.f1_hz, spec.f2_hz, spec.zeta1, spec.zeta2)

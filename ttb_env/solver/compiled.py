@@ -35,12 +35,13 @@ import numpy as np
 from numba import njit
 
 from ..contact.kernel import wheel_rail_forces
+from .newmark import history_vectors, newmark_rates
 
 OK, NOT_CONVERGED, DIVERGED, OFF_TABLE, BRIDGE_DIVERGED = 0, 1, 2, 3, 4
 MODAL, COMPLIANCE = 0, 1
 
 # scalar state slots (StateArrays.scal)
-T, S, V, T_IMPACT = 0, 1, 2, 3
+T, X_HEAD, V, T_IMPACT = 0, 1, 2, 3
 # diagnostic counters (StateArrays.count)
 MAX_ITER, UNCONVERGED, STEPS, ITERATIONS, TANGENT_UPDATES, HALVED = range(6)
 # floating-point diagnostics (StateArrays.stat)
@@ -120,7 +121,7 @@ class ExcitationArrays(NamedTuple):
 
 
 class StateArrays(NamedTuple):
-    scal: np.ndarray           # t, s, V, t_impact (nan before the impact)
+    scal: np.ndarray           # t, head position, V, t_impact (nan before the impact)
     q: np.ndarray              # (n_c, nd)
     v: np.ndarray
     a: np.ndarray
@@ -154,6 +155,8 @@ class WorkArrays(NamedTuple):
     resid: np.ndarray          # (4 n_ws,) impact static residual at the points
     fvec: np.ndarray           # (4 n_ws,) rail loads at the points
     hist: np.ndarray           # (n,) bridge
+    x_m: np.ndarray            # (n,) scratch of the Newmark history and rates
+    x_c: np.ndarray
     u_free: np.ndarray
     du: np.ndarray
     g: np.ndarray
@@ -199,7 +202,7 @@ def advance_train(scal, accel, dt, ws_offsets, x):
     V1 = max(V0 + accel * dt, 0.0)
     Vm = 0.5 * (V0 + V1)
     t1 = scal[T] + dt
-    s1 = scal[S] + Vm * dt
+    s1 = scal[X_HEAD] + Vm * dt
     for i in range(x.size):
         x[i] = s1 + ws_offsets[i]
     return V1, Vm, t1, s1
@@ -647,7 +650,7 @@ def commit_vehicles(veh, st, wk, it, t1, s1, V1):
         for s_ in range(2):
             st.long_force[w, s_] = wk.wheel[w, s_, 3]
     st.scal[T] = t1
-    st.scal[S] = s1
+    st.scal[X_HEAD] = s1
     st.scal[V] = V1
     st.count[MAX_ITER] = max(st.count[MAX_ITER], it)
     st.count[STEPS] += 1
@@ -656,11 +659,11 @@ def commit_vehicles(veh, st, wk, it, t1, s1, V1):
 
 
 @njit(cache=True)
-def record(veh, st, wk, sens_d, sens_a, amp, it, row, rec_tsv, rec_Q, rec_Y, rec_cb, rec_yw,
+def record(veh, st, wk, sens_d, sens_a, amp, it, row, rec_tsv, rec_Q, rec_Y, rec_carbody, rec_yw,
            rec_sd, rec_sa, rec_imp, rec_it):
     """Write the step's outputs into row ``row`` of the records."""
     rec_tsv[row, 0] = st.scal[T]
-    rec_tsv[row, 1] = st.scal[S]
+    rec_tsv[row, 1] = st.scal[X_HEAD]
     rec_tsv[row, 2] = st.scal[V]
     n_ws = veh.ws_coach.size
     for w in range(n_ws):
@@ -672,8 +675,8 @@ def record(veh, st, wk, sens_d, sens_a, amp, it, row, rec_tsv, rec_Q, rec_Y, rec
     for c in range(acc.shape[0]):
         for p in range(2):
             xs = veh.carbody_x[c, p]
-            rec_cb[row, c, p, 0] = acc[c, 0] + acc[c, 4] * xs       # y'' + x psi''
-            rec_cb[row, c, p, 1] = acc[c, 1] - acc[c, 3] * xs       # z'' - x theta''
+            rec_carbody[row, c, p, 0] = acc[c, 0] + acc[c, 4] * xs       # y'' + x psi''
+            rec_carbody[row, c, p, 1] = acc[c, 1] - acc[c, 3] * xs       # z'' - x theta''
     rec_sd[row] = sens_d
     rec_sa[row] = sens_a
     rec_imp[row] = amp
@@ -694,15 +697,15 @@ def modal_prepare(veh, mb, ex, st, wk, level, accel):
     n = mb.M.shape[0]
     # bridge Newmark (average acceleration): history, free response, velocity constant
     gb, bb = 0.5, 0.25
-    c0 = 1.0 / (bb * dt * dt)
     c1 = gb / (bb * dt)
-    u, vv, aa = st.ub, st.vb, st.ab
-    wk.hist[:] = (np.dot(mb.M, c0 * u + vv / (bb * dt) + (0.5 / bb - 1.0) * aa)
-                  + np.dot(mb.C, c1 * u + (gb / bb - 1.0) * vv + dt * (0.5 * gb / bb - 1.0) * aa))
+    history_vectors(st.ub, st.vb, st.ab, dt, gb, bb, wk.x_m, wk.x_c)
+    wk.hist[:] = np.dot(mb.M, wk.x_m) + np.dot(mb.C, wk.x_c)
+    # v1 = c1 u1 + vconst: the velocity of u1 = 0
+    wk.du[:] = 0.0
+    newmark_rates(st.ub, st.vb, st.ab, wk.du, dt, gb, bb, wk.vconst, wk.x_m)
     if amp != 0.0:
         for i in range(n):
             wk.hist[i] += mb.pattern[i, ex.pier] * amp
-    wk.vconst[:] = (1.0 - gb / bb) * vv + dt * (1.0 - 0.5 * gb / bb) * aa - c1 * u
     # mode shapes at the rails of the wheelsets on the deck (cubic in the local s)
     P = mb.P
     for p in range(n_on):
@@ -749,8 +752,6 @@ def modal_commit(mb, ex, st, wk, level, n_on, t1, amp, sens_d, sens_a):
     """The bridge at the end of the step (the trial under the last iteration's loads)
     and the sensors."""
     dt = mb.dts[level]
-    gb, bb = 0.5, 0.25
-    c0 = 1.0 / (bb * dt * dt)
     n_pts = 4 * n_on
     if n_on:
         wk.g[:] = np.dot(wk.fvec[:n_pts], wk.B[:n_pts])
@@ -758,8 +759,8 @@ def modal_commit(mb, ex, st, wk, level, n_on, t1, amp, sens_d, sens_a):
         u1 = wk.u_free + wk.du
     else:
         u1 = wk.u_free.copy()
-    a1 = c0 * (u1 - st.ub) - st.vb / (bb * dt) - (0.5 / bb - 1.0) * st.ab
-    v1 = st.vb + dt * ((1.0 - gb) * st.ab + gb * a1)
+    v1, a1 = wk.x_m, wk.x_c
+    newmark_rates(st.ub, st.vb, st.ab, u1, dt, 0.5, 0.25, v1, a1)
     for i in range(u1.size):
         if not (math.isfinite(u1[i]) and math.isfinite(v1[i])):
             return BRIDGE_DIVERGED
@@ -810,7 +811,7 @@ def record_row(i, every, last):
 
 @njit(cache=True)
 def modal_steps(veh, mb, ex, st, wk, i0, i1, last, accel, rec_every, rec_tsv, rec_Q, rec_Y,
-                rec_cb, rec_yw, rec_sd, rec_sa, rec_imp, rec_it):
+                rec_carbody, rec_yw, rec_sd, rec_sa, rec_imp, rec_it):
     """Steps ``i0 .. i1-1`` at the run's step; stops at the first one that does not
     converge (the caller halves it). Returns ``(index of that step or i1, status)``;
     rows as :func:`record_row` (clipped to the record's length)."""
@@ -823,6 +824,6 @@ def modal_steps(veh, mb, ex, st, wk, i0, i1, last, accel, rec_every, rec_tsv, re
         row = record_row(i, rec_every, last)
         if row >= 0:
             record(veh, st, wk, sens_d, sens_a, wk.out_f[0], wk.out_int[0],
-                   min(row, rec_tsv.shape[0] - 1), rec_tsv, rec_Q, rec_Y, rec_cb, rec_yw,
+                   min(row, rec_tsv.shape[0] - 1), rec_tsv, rec_Q, rec_Y, rec_carbody, rec_yw,
                    rec_sd, rec_sa, rec_imp, rec_it)
     return i1, OK

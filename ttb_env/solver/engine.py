@@ -41,7 +41,7 @@ from . import compiled as cc
 from .compiled import ModalArrays, WorkArrays
 from .excitation import Excitation
 from .model import MAX_HALVINGS, Model
-from .newmark import DivergenceError, WheelsetOffTable
+from .newmark import DivergenceError, NewmarkState, WheelsetOffTable
 from .result import TrainResult
 from .state import State
 
@@ -64,7 +64,7 @@ def _workspace(model: Model) -> WorkArrays:
             on=z(n_ws, np.int64), elem=z(n_ws, np.int64), sloc=z(n_ws),
             B=z((n_p, n_b)), Bx=z((n_p, n_b)), Bu0=z(n_p), Bxu0=z(n_p), Bvc=z(n_p), Bu=z(n_p),
             Bxu=z(n_p), G=z(n_pg * n_pg), Gx=z(n_pg * n_pg), resid=z(n_p), fvec=z(n_p),
-            hist=z(n_b), u_free=z(n_b), du=z(n_b), g=z(n_b), vconst=z(n_b),
+            hist=z(n_b), x_m=z(n_b), x_c=z(n_b), u_free=z(n_b), du=z(n_b), g=z(n_b), vconst=z(n_b),
             q1=z((n_c, nd)), v1=z((n_c, nd)), a1=z((n_c, nd)), a_h=z((n_c, nd)),
             v_h=z((n_c, nd)), r_hist=z((n_c, nd)), F=z((n_c, nd)), R=z((n_c, nd)),
             dq=z((n_c, nd)), qw=z((n_ws, 5)), vw=z((n_ws, 5)), gen=z((n_ws, 5)),
@@ -145,16 +145,14 @@ def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverge
     amp = cc.impact_amplitude(ex, sa.scal, t1, s1, Vm, veh.head_coach_x)
     wk.out_f[0] = amp
     op = model.structure
-    lu = model.bridge_lu(level)
-    gb, bb = 0.5, 0.25
-    c0, c1 = 1.0 / (bb * dt * dt), gb / (bb * dt)
-    u, v, a = sa.ub, sa.vb, sa.ab
-    hist = (op.M @ (c0 * u + v / (bb * dt) + (0.5 / bb - 1.0) * a)
-            + op.C @ (c1 * u + (gb / bb - 1.0) * v + dt * (0.5 * gb / bb - 1.0) * a))
+    integ = model.bridge_integrator(level)
+    bridge = NewmarkState(float(sa.scal[cc.T]), sa.ub, sa.vb, sa.ab)
+    hist = integ.history(bridge)
     if amp:
         hist = hist + model.impact.patterns[:, ex.pier] * amp
-    u_free = lu.solve(hist)
-    vconst = (1.0 - gb / bb) * v + dt * (1.0 - 0.5 * gb / bb) * a - c1 * u
+    u_free = integ.solve(hist)
+    vconst = integ.rates(bridge, np.zeros_like(u_free))[0]      # v1 = c1 u1 + vconst
+    c1 = 0.5 / (0.25 * dt)
     on = np.flatnonzero(model.sampler.on_deck(wk.x))
     n_on = on.size
     W = None
@@ -170,8 +168,8 @@ def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverge
         # compiled modal step)
         if veh.deck_long:
             B_long = op.point_operator(coef[:, 0:1, :], idx)
-            u_free = lu.solve(hist - B_long.T @ sa.long_force[on].reshape(-1))
-        W = lu.solve(np.asarray(B.T.todense()))                # (n, 4 n_on)
+            u_free = integ.solve(hist - B_long.T @ sa.long_force[on].reshape(-1))
+        W = integ.solve(np.asarray(B.T.todense()))             # (n, 4 n_on)
         n_p = 4 * n_on
         wk.G[:n_p * n_p] = np.asarray(B @ W).ravel()
         wk.Gx[:n_p * n_p] = np.asarray(Bx @ W).ravel()
@@ -184,8 +182,7 @@ def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverge
     it = int(wk.out_int[0])
     if status == cc.OK or (status == cc.NOT_CONVERGED and commit_unconverged):
         u1 = u_free + (W @ wk.fvec[:4 * n_on] if n_on else 0.0)
-        a1 = c0 * (u1 - u) - v / (bb * dt) - (0.5 / bb - 1.0) * a
-        v1 = v + dt * ((1.0 - gb) * a + gb * a1)
+        v1, a1 = integ.rates(bridge, u1)
         if not (np.isfinite(u1).all() and np.isfinite(v1).all()):
             sa.scal[:] = scal0
             return cc.BRIDGE_DIVERGED
@@ -304,7 +301,7 @@ def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *
         except WheelsetOffTable as exc:
             # a result, not a failure: keep what was computed up to the derailment
             derailment = {"time_s": exc.time_s, "wheelset": exc.wheelset,
-                          "head_x_m": state.s, "message": str(exc)}
+                          "head_x_m": state.head_x_m, "message": str(exc)}
             break
         done += m
     wall = perf_counter() - tick

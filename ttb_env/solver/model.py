@@ -22,7 +22,6 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 import scipy.sparse as sp
-import scipy.sparse.linalg as sla
 
 from ..bridge.sampler import DeckSampler
 from ..contact.geometry import ContactTable
@@ -127,15 +126,15 @@ class Model:
                              f"allowed: {', '.join(sorted(allowed))}")
         return replace(self, veh=self.veh._replace(**changes))
 
-    def bridge_lu(self, level: int):
-        """Sparse LU of the full-order bridge's Newmark effective matrix at the step of
-        ``level`` (built once per process)."""
-        key = ("lu", level)
+    def bridge_integrator(self, level: int):
+        """The full-order bridge's :class:`~ttb_env.solver.newmark.Newmark` (average
+        acceleration, sparse LU) at the step of ``level``, built once per process."""
+        from .newmark import Newmark
+
+        key = ("newmark", level)
         if key not in self._lazy:
             op = self.structure
-            dt = self.dt / 2**level
-            keff = op.K + (0.5 / (0.25 * dt)) * op.C + (1.0 / (0.25 * dt * dt)) * op.M
-            self._lazy[key] = sla.splu(sp.csc_matrix(keff))
+            self._lazy[key] = Newmark(op.M, op.C, op.K, self.dt / 2**level)
         return self._lazy[key]
 
 

@@ -8,6 +8,7 @@ import numpy as np
 import scipy.linalg as la
 import scipy.sparse as sp
 import scipy.sparse.linalg as sla
+from numba import njit
 
 
 class DivergenceError(RuntimeError):
@@ -22,6 +23,27 @@ class WheelsetOffTable(DivergenceError):
         super().__init__(message)
         self.time_s = time_s
         self.wheelset = wheelset
+
+
+@njit(cache=True)
+def history_vectors(u, v, a, dt, gamma, beta, x_m, x_c):
+    """The state's part of the effective load is ``M x_m + C x_c``: fill ``x_m``, ``x_c``
+    (shared by :class:`Newmark` and the compiled coupled step)."""
+    c0 = 1.0 / (beta * dt * dt)
+    c1 = gamma / (beta * dt)
+    for i in range(u.size):
+        x_m[i] = c0 * u[i] + v[i] / (beta * dt) + (0.5 / beta - 1.0) * a[i]
+        x_c[i] = c1 * u[i] + (gamma / beta - 1.0) * v[i] + dt * (0.5 * gamma / beta - 1.0) * a[i]
+
+
+@njit(cache=True)
+def newmark_rates(u, v, a, u1, dt, gamma, beta, v1, a1):
+    """Velocity ``v1`` and acceleration ``a1`` at ``t + dt`` for the displacement ``u1``
+    (shared by :class:`Newmark` and the compiled coupled step)."""
+    c0 = 1.0 / (beta * dt * dt)
+    for i in range(u.size):
+        a1[i] = c0 * (u1[i] - u[i]) - v[i] / (beta * dt) - (0.5 / beta - 1.0) * a[i]
+        v1[i] = v[i] + dt * ((1.0 - gamma) * a[i] + gamma * a1[i])
 
 
 @dataclass
@@ -81,21 +103,28 @@ class Newmark:
     def history(self, state: NewmarkState) -> np.ndarray:
         """The part of the effective load that comes from ``state`` (independent of the
         load at ``t + dt``; coupled solvers form it once per step)."""
-        dt, g, b = self.dt, self.gamma, self.beta
-        u, v, a = state.u, state.v, state.a
-        return (self.M @ (self._c0 * u + v / (b * dt) + (0.5 / b - 1.0) * a)
-                + self.C @ (self._c1 * u + (g / b - 1.0) * v + dt * (0.5 * g / b - 1.0) * a))
+        x_m, x_c = np.empty_like(state.u), np.empty_like(state.u)
+        history_vectors(state.u, state.v, state.a, self.dt, self.gamma, self.beta, x_m, x_c)
+        return self.M @ x_m + self.C @ x_c
+
+    def solve(self, rhs: np.ndarray) -> np.ndarray:
+        """``K_eff^-1 rhs`` (one or several right-hand sides)."""
+        return self._solve(rhs)
+
+    def rates(self, state: NewmarkState, u1: np.ndarray):
+        """``(v, a)`` at ``t + dt`` for the displacement ``u1``."""
+        v1, a1 = np.empty_like(u1), np.empty_like(u1)
+        newmark_rates(state.u, state.v, state.a, u1, self.dt, self.gamma, self.beta, v1, a1)
+        return v1, a1
 
     def trial(self, state: NewmarkState, f_next: np.ndarray, history: np.ndarray | None = None):
         """``(u, v, a)`` at ``t + dt`` under load ``f_next``, leaving ``state`` as it is
         (coupled solvers iterate on the load before committing); ``history``: the
         state's :meth:`history`, if already formed."""
-        dt, g, b = self.dt, self.gamma, self.beta
-        u, v, a = state.u, state.v, state.a
+        dt = self.dt
         rhs = f_next + (self.history(state) if history is None else history)
         u1 = self._solve(rhs)
-        a1 = self._c0 * (u1 - u) - v / (b * dt) - (0.5 / b - 1.0) * a
-        v1 = v + dt * ((1.0 - g) * a + g * a1)
+        v1, a1 = self.rates(state, np.ascontiguousarray(u1, float))
         if not (np.isfinite(u1).all() and np.isfinite(v1).all()):
             raise DivergenceError(
                 f"integration diverged at t = {state.t + dt:.6g} s (non-finite response); "

@@ -56,9 +56,9 @@ class State:
         return float(self.arrays.scal[cc.T])
 
     @property
-    def s(self) -> float:
+    def head_x_m(self) -> float:
         """Position of the train head along the line, m."""
-        return float(self.arrays.scal[cc.S])
+        return float(self.arrays.scal[cc.X_HEAD])
 
     @property
     def V(self) -> float:
