@@ -41,7 +41,7 @@ from numba import njit
 from threadpoolctl import threadpool_limits
 
 from ttb_env.scenario import load
-from ttb_env.simulation import build_train_model, compile_train, excitation_for
+from ttb_env.simulation import compile_train, excitation_for
 from ttb_env.solver import compiled as cc
 from ttb_env.solver import initial_state, simulate, step
 from ttb_env.solver.engine import _workspace
@@ -177,6 +177,12 @@ def _new_excitation_ms(s, model) -> float:
     return 1e3 * float(np.median(t))
 
 
+def _structure_over_floor(sp: dict, it: float) -> float:
+    """Measured structure time of a step over its linear-algebra floor."""
+    return ((sp["prepare_us"] + it * sp["point_response_us"])
+            / (sp["floor_prepare_us"] + it * sp["floor_iteration_us"]))
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--quick", action="store_true", help="skip the refined model and startup")
@@ -223,7 +229,7 @@ def main() -> None:
     if args.json:
         print(json.dumps({"runs": rows, **extra}, indent=2))
         return
-    print(f"case A, 150 km/h, 40 MN barge, dt = 1 ms, one BLAS thread")
+    print("case A, 150 km/h, 40 MN barge, dt = 1 ms, one BLAS thread")
     cols = list(next(iter(rows.values())))
     print(f"{'':<24}" + "".join(f"{k:>17}" for k in rows))
     for c in cols:
@@ -242,7 +248,7 @@ def main() -> None:
     print(f"  linear-algebra floor at this machine's BLAS ({floor['gemv_GB_s']:.1f} GB/s, "
           f"{floor['gemm_GFlop_s']:.1f} GFlop/s): {sp['floor_prepare_us']:.1f} + "
           f"{sp['floor_iteration_us']:.1f}/iteration; structure at "
-          f"{(sp['prepare_us'] + it * sp['point_response_us']) / (sp['floor_prepare_us'] + it * sp['floor_iteration_us']):.1f}x it")
+          f"{_structure_over_floor(sp, it):.1f}x it")
     print(f"full / reduced wall time: {extra['full_over_reduced']:.2f}x")
     if "refined_full_over_reduced" in extra:
         print(f"refined ({rows['refined_full']['n_structure_dof']} dof) full / reduced per step: "

@@ -112,7 +112,6 @@ def test_constant_braking_transfers_load_as_the_hand_calculation():
     # resist its pitch beside the vertical ones: the axles take the share
     # f = k_pz l_t^2 / (k_pz l_t^2 + k_px (h_b - r0)^2) of that moment (0.83 here; a real
     # bogie translates and relieves those springs)
-    from ttb_env.vehicle.model import NDOF_BODY
     s, model, ex = _one_coach(["event.type='none'"])
     coach = model.train.coaches[0]
     p = coach.params

@@ -67,7 +67,7 @@ def test_only_flange_decided_maxima_of_the_worn_runs_are_left_out():
 @pytest.mark.parametrize("name", sorted(REF["runs"]))
 def test_engine_reproduces_the_recorded_case_a_indices(name):
     rec = REF["runs"][name]
-    # the record's physics: before 0.2 the deck did not carry the longitudinal forces
+    # the record's physics: before the engine the deck did not carry the longitudinal forces
     s = load(REF["scenario"], REF["common"] + rec["overrides"]
              + ["solver.deck_longitudinal_loads=false"])
     train = run_train(s).summary["train"]

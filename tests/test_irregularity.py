@@ -94,7 +94,7 @@ def test_fft_sample_has_the_spectrum_in_every_octave():
 
 def test_harmonic_method_reproduces_the_earlier_samples():
     # values of this draw computed by the code of commit d7a3a59 (harmonic synthesis
-    # was the only method then): cases recorded before 0.2 stay reproducible
+    # was the only method then): cases recorded before the engine stay reproducible
     a = generate(fra(5), -50.0, 300.0, seed=7, dx_m=0.1, method="harmonic")
     i = [0, 777, 2999]
     np.testing.assert_allclose(a.values["vertical"][i], [0.013788867023090724, -0.003684076180763805,

@@ -199,7 +199,7 @@ class TrackSpec:
     synthesis: str = spec("fft", choices=("fft", "harmonic"),
                           doc="irregularity synthesis: inverse FFT on the sample's frequency "
                               "grid (milliseconds per seed), or 1000 harmonics at random "
-                              "frequencies (seconds; the samples of releases before 0.2)")
+                              "frequencies (seconds; the samples made before the engine)")
     components: list[str] = spec(factory=lambda: ["vertical", "alignment", "cross_level", "gauge"],
                                  choices=("vertical", "alignment", "cross_level", "gauge"),
                                  doc="irregularity components applied (gauge: approximate, "
@@ -361,7 +361,7 @@ class SolverSpec:
                                    "relative to the static wheel load")
     deck_longitudinal_loads: bool = spec(True, doc="the deck carries the longitudinal "
                                          "wheel-rail forces (braking, traction, creep); "
-                                         "false: as the solver before 0.2")
+                                         "false: as the solver before the engine")
 
 
 @dataclass(frozen=True)

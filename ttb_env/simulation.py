@@ -207,9 +207,10 @@ def irregularity_for(s: Scenario, x_start: float, length: float, components=None
     return irr
 
 
-def impact_loads(cb: CompiledBridge) -> "ImpactLoads | None":
-    """Unit impact loads on every pier at the scenario's impact height and direction
-    (None when the event is not a vessel impact)."""
+def impact_loads(cb: CompiledBridge):
+    """Unit impact loads (:class:`~ttb_env.solver.model.ImpactLoads`) on every pier at
+    the scenario's impact height and direction (None when the event is not a vessel
+    impact)."""
     from .solver.model import ImpactLoads
 
     s = cb.scenario

@@ -137,7 +137,7 @@ class StreamingIndices:
         self.L = float(bridge_length_m)
         self.margin = float(approach_margin_m)
         self.filter = filter
-        n_ws, n_c = self.Q0.size, self.cb_offsets.shape[0]
+        n_ws = self.Q0.size
         fs = 1.0 / dt
         self._proc = filter == "en14363"
         if self._proc:

@@ -729,7 +729,8 @@ def modal_prepare(veh, mb, ex, st, wk, level, accel):
                     # contact, and the force changes slowly)
                     fx = -st.long_force[wk.on[p], s] if veh.deck_long else 0.0
                     if fx != 0.0:
-                        Q0_, Q1_, Q2_, Q3_ = mb.Px[e, s, 0], mb.Px[e, s, 1], mb.Px[e, s, 2], mb.Px[e, s, 3]
+                        Px = mb.Px[e, s]
+                        Q0_, Q1_, Q2_, Q3_ = Px[0], Px[1], Px[2], Px[3]
                         for m in range(n):
                             wk.hist[m] += fx * (Q0_[m] + sl * Q1_[m] + s2 * Q2_[m] + s3 * Q3_[m])
                 r = 0.0

@@ -170,9 +170,11 @@ def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sen
             Px[:, s, m] = np.einsum("ej,ejm->em", full[:, 0, :], phi[sampler.idx])
             if n_res:
                 R[:, s, m] = np.einsum("ecj,ejp->ecp", coef, res[sampler.idx])
-    M, C, K = (np.ascontiguousarray(np.asarray(a, float)) for a in (structure.M, structure.C, structure.K))
+    M, C, K = (np.ascontiguousarray(np.asarray(a, float))
+               for a in (structure.M, structure.C, structure.K))
     Kinv = np.array([np.linalg.inv(_effective(M, C, K, 0.5, 0.25, dt)) for dt in dts])
-    O = np.ascontiguousarray(structure.observation(sensors.S)) if sensors.S.shape[0] else np.zeros((0, n))
+    O = (np.ascontiguousarray(structure.observation(sensors.S)) if sensors.S.shape[0]
+         else np.zeros((0, n)))
     O_res = (np.asarray(sensors.S @ res).reshape(-1, n_res) if n_res and sensors.S.shape[0]
              else np.zeros((O.shape[0], n_res)))
     pattern = (np.ascontiguousarray(impact.generalised) if impact is not None
@@ -194,12 +196,12 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
     ``rail_support``: an elastic rail under every wheel (four rail dofs per wheelset
     appended to its vehicle, see :mod:`ttb_env.track.rail_support`); ``None``: the rail
     heads follow the deck rigidly. ``deck_longitudinal_loads``: the deck carries the
-    longitudinal wheel-rail forces of the last step (False: as before 0.2, when it did
-    not). ``keep_tangents``: a coach keeps its re-linearised contact tangent from step
-    to step (False: every step starts from equilibrium). The vehicles' Newmark uses ``gamma`` (0.6 by
-    default) with ``beta = (gamma + 1/2)^2 / 4``: it damps the wheelset modes on the
-    Hertz contact (100-200 Hz, unresolved at dt ~ 1 ms) and the body modes (1-10 Hz)
-    only by ``(gamma - 1/2) omega dt / 2``.
+    longitudinal wheel-rail forces of the last step (False: as before the engine, when
+    it did not). ``keep_tangents``: a coach keeps its re-linearised contact tangent from
+    step to step (False: every step starts from equilibrium). The vehicles' Newmark
+    uses ``gamma`` (0.6 by default) with ``beta = (gamma + 1/2)^2 / 4``: it damps the
+    wheelset modes on the Hertz contact (100-200 Hz, unresolved at dt ~ 1 ms) and the
+    body modes (1-10 Hz) only by ``(gamma - 1/2) omega dt / 2``.
     """
     coaches = train.coaches
     if len({(c.n_dof, len(c.wheelset_bodies)) for c in coaches}) != 1:
@@ -226,7 +228,8 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
     n_ws = Q0.size
     beta = (gamma + 0.5) ** 2 / 4
     dts = dt / 2.0 ** np.arange(MAX_HALVINGS + 1)
-    ws_coach = np.concatenate([np.full(len(c.wheelset_bodies), i) for i, c in enumerate(coaches)]).astype(np.int64)
+    ws_coach = np.concatenate([np.full(len(c.wheelset_bodies), i)
+                               for i, c in enumerate(coaches)]).astype(np.int64)
     ws_dofs = np.vstack([c.wheelset_dofs(k) for c in coaches
                          for k in range(len(c.wheelset_bodies))]).astype(np.int64)
     bounded = np.ones(M.shape[:2], bool)
@@ -235,7 +238,8 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
     sup_c = rail_support.damping_Ns_m if rail_support is not None else np.zeros(2)
     veh = VehicleArrays(
         M=M, K=K, C=C, K_eff=np.array([_effective(M, C, K, gamma, beta, h) for h in dts]),
-        dts=dts, long_load=long_load, bump_rows=bump, bump_par=bump_par, ws_coach=ws_coach, ws_dofs=ws_dofs,
+        dts=dts, long_load=long_load, bump_rows=bump, bump_par=bump_par, ws_coach=ws_coach,
+        ws_dofs=ws_dofs,
         contact_dofs=np.ascontiguousarray(np.hstack([ws_dofs, rail_dofs])), rail_dofs=rail_dofs,
         sup_k=np.asarray(sup_k, float), sup_c=np.asarray(sup_c, float), bounded=bounded,
         ws_offsets=train.wheelset_offsets.astype(float), head_coach_x=float(train.coach_x[0]),

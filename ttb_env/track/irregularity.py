@@ -18,7 +18,7 @@ from independent streams of one seed, in one of two ways:
   inverse FFT for the values and one for the exact derivatives: milliseconds per seed;
 - ``method="harmonic"``: the band split into ``n_harmonics`` equal bins, ``w_k`` drawn
   uniformly inside its bin, the sum evaluated directly (seconds per seed; the samples
-  of the releases before 0.2).
+  made before the engine, commit d7a3a59 and earlier).
 
 Both have the spectrum's variance in the band. Values and exact x-derivatives are
 tabulated on a fine grid; wheel inputs interpolate them.
