@@ -125,8 +125,10 @@ def cached_modal_analysis(fe, n_modes: int | None, cutoff_hz: float | None) -> M
     from ttb_env.cache import cached, digest
 
     M, K = sp.csr_matrix(fe.M), sp.csr_matrix(fe.K)
+    # the free-dof map enters the effective masses and dominant directions
     key = digest([M.shape, M.data, M.indices, M.indptr, K.data, K.indices, K.indptr,
-                  n_modes, cutoff_hz], ("rom.modal",))
+                  np.asarray(fe.global_to_free), n_modes, cutoff_hz],
+                 ("rom.modal", "ttb_env.bridge.model"))
 
     def build() -> dict:
         b = modal_analysis(fe, n_modes=n_modes, cutoff_hz=cutoff_hz)

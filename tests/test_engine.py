@@ -162,3 +162,24 @@ def test_a_train_braked_to_a_stop_on_the_deck_keeps_adhesion_under_an_impact():
     Y, Q = np.abs(rec.Y[standing]), rec.Q[standing]
     assert rec.impact_N[standing].max() > 30e6
     assert (Y <= (s.contact.friction + 0.1) * Q).all()
+
+
+def test_a_restored_state_steps_exactly_as_the_original_even_with_kept_tangents(case):
+    # on the deck under the impact the coaches re-linearise their contact and keep the
+    # tangents from step to step; those live in the State, so rewinding (and stepping
+    # another state on the same model in between) changes nothing
+    from ttb_env.solver import Records, step
+    _, model, ex = case
+    st = initial_state(model, 150 / 3.6, X_DECK)
+    step(model, ex, st, 400)
+    snap = st.copy()
+    first = Records.empty(model, 300)
+    step(model, ex, st, 300, records=first)
+    assert st.diagnostics.tangent_updates > snap.diagnostics.tangent_updates
+    other = initial_state(model, 100 / 3.6, -50.0)
+    step(model, ex, other, 200)                      # another branch on the same model
+    st.restore(snap)
+    again = Records.empty(model, 300)
+    step(model, ex, st, 300, records=again)
+    np.testing.assert_array_equal(first.Q, again.Q)
+    np.testing.assert_array_equal(first.Y, again.Y)

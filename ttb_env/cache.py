@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import os
 import tempfile
+import zipfile
 from collections.abc import Callable, Iterable
 from pathlib import Path
 
@@ -25,7 +26,12 @@ def cache_dir() -> Path | None:
     env = os.environ.get("TTB_CACHE_DIR")
     if env is not None:
         return None if env.strip().lower() in ("off", "0", "") else Path(env)
-    base = os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache"
+    base = os.environ.get("XDG_CACHE_HOME")
+    if not base:
+        try:
+            base = Path.home() / ".cache"
+        except RuntimeError:                       # no home directory: no cache
+            return None
     return Path(base) / "ttb"
 
 
@@ -58,15 +64,23 @@ def cached(kind: str, key: str, build: Callable[[], dict[str, np.ndarray]]) -> d
         try:
             with np.load(path, allow_pickle=False) as f:
                 return {k: f[k] for k in f.files}
-        except (OSError, ValueError, EOFError):
+        except (OSError, ValueError, EOFError, zipfile.BadZipFile):
             pass                                   # damaged: rebuild below
     out = build()
+    tmp = None
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         fd, tmp = tempfile.mkstemp(dir=path.parent, suffix=".tmp")
         with os.fdopen(fd, "wb") as fh:
             np.savez(fh, **out)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)              # as any file the user writes
         os.replace(tmp, path)                      # atomic: readers never see half a file
+        tmp = None
     except OSError:
         pass                                       # a read-only home: run without the cache
+    finally:
+        if tmp is not None and os.path.exists(tmp):
+            os.unlink(tmp)
     return out

@@ -1,8 +1,9 @@
 """The compiled coupled step (numba): one physics for both structure operators.
 
 Everything a step does to the train, the contact and the modal bridge runs here over
-preallocated arrays; nothing is allocated per step except inside the rare contact
-re-linearisation. The functions take their data as named tuples (built once by
+preallocated arrays (what a step still allocates is a few small temporaries: the BLAS
+products' results and per-coach flags; the rare contact re-linearisation allocates its
+Jacobians). The functions take their data as named tuples (built once by
 :mod:`ttb_env.solver.model`, :mod:`~ttb_env.solver.excitation` and
 :mod:`~ttb_env.solver.state`):
 
@@ -41,7 +42,7 @@ OK, NOT_CONVERGED, DIVERGED, OFF_TABLE, BRIDGE_DIVERGED = 0, 1, 2, 3, 4
 MODAL, COMPLIANCE = 0, 1
 
 # scalar state slots (StateArrays.scal)
-T, X_HEAD, V, T_IMPACT = 0, 1, 2, 3
+T, X_HEAD, V, T_IMPACT, KEPT_KEY = 0, 1, 2, 3, 4
 # diagnostic counters (StateArrays.count)
 MAX_ITER, UNCONVERGED, STEPS, ITERATIONS, TANGENT_UPDATES, HALVED = range(6)
 # floating-point diagnostics (StateArrays.stat)
@@ -121,7 +122,8 @@ class ExcitationArrays(NamedTuple):
 
 
 class StateArrays(NamedTuple):
-    scal: np.ndarray           # t, head position, V, t_impact (nan before the impact)
+    scal: np.ndarray           # t, head position, V, t_impact (nan before the impact),
+    #                            speed key of the kept tangents
     q: np.ndarray              # (n_c, nd)
     v: np.ndarray
     a: np.ndarray
@@ -131,6 +133,8 @@ class StateArrays(NamedTuple):
     rail_force: np.ndarray     # (n_ws, 2, 2) load on the deck under each wheel
     contact_force: np.ndarray  # (n_ws, 2, 2) wheel-rail forces on the rails
     long_force: np.ndarray     # (n_ws, 2) longitudinal wheel-rail force on each wheel
+    kept: np.ndarray           # (n_c,) bool: the coach keeps a re-linearised tangent
+    Kinv_kept: np.ndarray      # (n_c, nd, nd) those tangents (at the run's step)
     count: np.ndarray          # int64 counters
     stat: np.ndarray           # float diagnostics
 
@@ -179,17 +183,15 @@ class WorkArrays(NamedTuple):
     v_rail: np.ndarray
     wheel: np.ndarray          # (n_ws, 2, 4)
     rl: np.ndarray             # (n_ws, 2, 2)
-    load: np.ndarray
     rail_force: np.ndarray
     contact: np.ndarray
     status: np.ndarray         # (n_ws,) int64
     Kinv: np.ndarray           # (n_lev, n_c, nd, nd) equilibrium tangent per level
     Kinv_key: np.ndarray       # (n_lev, 2): speed key (0.1 m/s) and creep flag; nan = none
-    Kinv_it: np.ndarray        # (n_lev, n_c, nd, nd) re-linearised tangents per coach
+    Kinv_it: np.ndarray        # (n_lev, n_c, nd, nd) re-linearised tangents (finer steps)
     use_it: np.ndarray         # (n_lev, n_c) bool: the coach iterates on its Kinv_it
     Kinv_prev: np.ndarray
-    fbump: np.ndarray          # (n_c, n_bump)
-    out_int: np.ndarray        # (2,) iterations, failing wheelset
+    out_int: np.ndarray        # (3,) iterations, failing wheelset, 1 if kept tangents were used
     out_f: np.ndarray          # (2,) impact amplitude, last force residual
 
 
@@ -384,7 +386,9 @@ def tangent_inverse(veh, level, coaches, q, v, d_rail, v_rail, psi, V1, out):
     # the iteration moves q and v together (v1 = c1 q1 + const, Newmark): difference
     # the kernel along that direction, dF/dq + c1 dF/dv in one central difference
     c1 = veh.gamma / (veh.beta * veh.dts[level])
-    h = 1e-6
+    # the step moves the velocity by c1 h: keep the creepage it makes (c1 h / V, the
+    # divisor held at v_min below it) at 1e-4 or less, inside the linear creep range
+    h = min(1e-6, 1e-4 * max(V1, veh.v_min) / c1)
     J = np.zeros((ns, m, m))
     for k in range(m):
         for sg in range(2):
@@ -432,12 +436,18 @@ def tangent_inverse(veh, level, coaches, q, v, d_rail, v_rail, psi, V1, out):
 
 
 @njit(cache=True)
+def speed_key(V):
+    """The speed bin of a tangent: 0.1 m/s, 0.01 m/s below 2 m/s (the creep stiffness
+    goes with 1/V)."""
+    return round(V, 2) if V < 2.0 else round(V, 1)
+
+
+@njit(cache=True)
 def equilibrium_tangent(veh, level, V1, wk):
     """The cached equilibrium tangent of this level for speed ``V1`` (rebuilt when the
     speed changes by 0.1 m/s, 0.01 m/s below 2 m/s, or crosses ``v_min``, where the
     creep law's regularisation ends); returns whether it was rebuilt."""
-    # the creep stiffness goes with 1/V: finer speed bins at low speed
-    key = round(V1, 2) if V1 < 2.0 else round(V1, 1)
+    key = speed_key(V1)
     creep = 1.0 if V1 >= veh.v_min else 0.0
     if wk.Kinv_key[level, 0] == key and wk.Kinv_key[level, 1] == creep:
         return False
@@ -447,7 +457,6 @@ def equilibrium_tangent(veh, level, V1, wk):
     tangent_inverse(veh, level, every, z, z, zb, zb, np.zeros_like(wk.psi), V1, wk.Kinv[level])
     wk.Kinv_key[level, 0] = key
     wk.Kinv_key[level, 1] = creep
-    wk.use_it[level, :] = False
     return True
 
 
@@ -516,10 +525,18 @@ def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge, accel):
     # little over a step, so it stays a better tangent than equilibrium while a wheel
     # is on its flange); otherwise, and at the finer steps of a halved step, every step
     # starts from equilibrium.
-    use = wk.use_it[level]
-    Kit = wk.Kinv_it[level]
-    if level > 0 or not veh.keep_tangents:
+    if level == 0:
+        use = st.kept
+        Kit = st.Kinv_kept
+        key = speed_key(V1) + (1000.0 if V1 >= veh.v_min else 0.0)
+        if not veh.keep_tangents or st.scal[KEPT_KEY] != key:
+            use[:] = False                 # made at another speed: start from equilibrium
+            st.scal[KEPT_KEY] = key
+    else:
+        use = wk.use_it[level]
+        Kit = wk.Kinv_it[level]
         use[:] = False
+    wk.out_int[2] = 1 if use.any() else 0
     use_prev = np.zeros(n_c, np.bool_)
     redo = np.zeros(n_c, np.bool_)
     dFc = np.zeros(n_c)

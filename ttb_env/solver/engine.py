@@ -11,18 +11,22 @@ beta = 0.3025`` (see :func:`~ttb_env.solver.model.build_model`):
 2. fixed-point iteration: the bridge takes a trial step under the current loads on the
    deck (plus the vessel impact); the rail motion under each wheel follows
    (displacement, and velocity including the convective ``V du/dx`` term); the vehicles
-   take one modified-Newton Newmark update on a tangent (suspension plus the contact
-   linearised at equilibrium, rebuilt when the speed changes by 0.1 m/s or crosses
-   ``v_min``); the kernel gives new wheel-rail forces;
+   take one modified-Newton Newmark update on a tangent per coach (suspension plus the
+   contact linearised at equilibrium, rebuilt when the speed changes by 0.1 m/s, by
+   0.01 m/s below 2 m/s, or crosses ``v_min``); the kernel gives new wheel-rail forces;
 3. the iteration stops when the change of the wheel-rail forces (and of the pad forces
    on elastic rails) falls below ``tol * Q0``. When a wheel runs onto its flange or
-   lifts, an iteration that stops contracting re-linearises the contact at the current
-   iterate, and one whose residual grows has its updates damped. A step that still
-   ends above the tolerance after ``max_iter``, diverges or puts a wheel off its table
-   is redone from its start as two steps of dt/2 (down to dt/4: a flange impact on
-   rigid rails lasts a few ms), counted in ``halved_steps``; one that fails even then
-   is committed and counted (``unconverged_steps``), or raised (divergence,
-   derailment) with the time and wheelset.
+   lifts, an iteration that stops contracting re-linearises the contact of the coaches
+   not yet converged at the current iterate (one directional difference of the kernel
+   along the Newmark direction ``(dq, c1 dq)``), and a coach keeps that tangent from
+   step to step (in the State); an iteration whose residual grows has its updates
+   damped. A step that still ends above the tolerance after ``max_iter``, diverges or
+   puts a wheel off its table is tried once more from the equilibrium tangents if it
+   started from kept ones, then redone from its start as two steps of dt/2 (down to
+   dt/4: a flange impact on rigid rails lasts a few ms), counted in ``halved_steps``;
+   one that fails even then is committed and counted (``unconverged_steps``), or
+   raised (divergence, derailment) with the time and wheelset. A derailment raised
+   inside a halved step leaves the state at the last committed part.
 
 For the modal operator whole runs of steps go through one compiled call
 (:func:`~ttb_env.solver.compiled.modal_steps`); Python only sees the rare halved
@@ -70,12 +74,11 @@ def _workspace(model: Model) -> WorkArrays:
             dq=z((n_c, nd)), qw=z((n_ws, 5)), vw=z((n_ws, 5)), gen=z((n_ws, 5)),
             d=z((n_ws, 2, 2)), dv=z((n_ws, 2, 2)), d_rail=z((n_ws, 2, 2)),
             v_rail=z((n_ws, 2, 2)), wheel=z((n_ws, 2, 4)), rl=z((n_ws, 2, 2)),
-            load=z((n_ws, 2, 2)), rail_force=z((n_ws, 2, 2)), contact=z((n_ws, 2, 2)),
+            rail_force=z((n_ws, 2, 2)), contact=z((n_ws, 2, 2)),
             status=z(n_ws, np.int64), Kinv=z((n_lev, n_c, nd, nd)),
             Kinv_key=np.full((n_lev, 2), np.nan), Kinv_it=z((n_lev, n_c, nd, nd)),
             use_it=np.zeros((n_lev, n_c), bool),
-            Kinv_prev=z((n_c, nd, nd)), fbump=z((n_c, max(veh.bump_rows.shape[1], 1))),
-            out_int=z(2, np.int64), out_f=z(2))
+            Kinv_prev=z((n_c, nd, nd)), out_int=z(3, np.int64), out_f=z(2))
         model._lazy["work"] = wk
     return wk
 
@@ -208,16 +211,17 @@ def _one(model: Model, ex, st: State, level: int, accel: float, sens_d, sens_a) 
     return _full_step(model, ex, st, level, accel, last, sens_d, sens_a)
 
 
-def _advance(model: Model, ex, st: State, level: int, accel: float, sens_d, sens_a) -> bool:
+def _advance(model: Model, ex, st: State, level: int, accel: float, sens_d, sens_a,
+             failed: int = cc.OK) -> bool:
     """A step at ``level``, halved where it fails; returns whether every part converged
-    (raises where a divergence or derailment persists at the finest level)."""
-    status = _one(model, ex, st, level, accel, sens_d, sens_a)
-    use = _workspace(model).use_it[level]
-    if status != cc.OK and use.any():
+    (raises where a divergence or derailment persists at the finest level). ``failed``:
+    the status of an attempt at this level already made (by the compiled stretch)."""
+    status = failed if failed != cc.OK else _one(model, ex, st, level, accel, sens_d, sens_a)
+    if status != cc.OK and level == 0 and _workspace(model).out_int[2]:
         # a tangent kept from an earlier step may no longer fit (a wheel that has left
         # its flange): the step is tried again from the equilibrium tangents before it
         # is halved
-        use[:] = False
+        st.arrays.kept[:] = False
         status = _one(model, ex, st, level, accel, sens_d, sens_a)
     if status == cc.OK:
         return True
@@ -263,7 +267,9 @@ def _steps(model: Model, ex, state: State, i0: int, i1: int, last: int, rec: Rec
                                        last, float(accel), every, *rec.args())
             if status == cc.OK:
                 break
-        if not _advance(model, ex, state, 0, accel, sens_d, sens_a):
+        else:
+            status = cc.OK
+        if not _advance(model, ex, state, 0, accel, sens_d, sens_a, failed=status):
             state.arrays.count[cc.UNCONVERGED] += 1
         row = cc.record_row(i, every, last)
         if row >= 0:

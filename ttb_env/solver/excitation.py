@@ -68,12 +68,14 @@ class Excitation:
     _arrays: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def arrays(self, model) -> ExcitationArrays:
-        """The arrays the compiled step reads (built once per model)."""
-        key = id(model)
-        if key not in self._arrays:
+        """The arrays the compiled step reads (built once per model: kept with the model
+        they were built for, compared by identity)."""
+        held = self._arrays.get("model")
+        if held is not model:
             self._arrays.clear()
-            self._arrays[key] = _compile(self, model)
-        return self._arrays[key]
+            self._arrays["arrays"] = _compile(self, model)
+            self._arrays["model"] = model
+        return self._arrays["arrays"]
 
     def __getstate__(self):
         state = dict(self.__dict__)

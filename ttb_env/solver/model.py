@@ -124,7 +124,7 @@ class Model:
         if bad:
             raise ValueError(f"with_solver: {sorted(bad)[0]!r} is not a solver setting; "
                              f"allowed: {', '.join(sorted(allowed))}")
-        return replace(self, veh=self.veh._replace(**changes))
+        return replace(self, veh=_with_equilibrium(self.veh._replace(**changes)))
 
     def bridge_integrator(self, level: int):
         """The full-order bridge's :class:`~ttb_env.solver.newmark.Newmark` (average
@@ -136,6 +136,27 @@ class Model:
             op = self.structure
             self._lazy[key] = Newmark(op.M, op.C, op.K, self.dt / 2**level)
         return self._lazy[key]
+
+
+def _with_equilibrium(veh: VehicleArrays) -> VehicleArrays:
+    """``veh`` with its reference (equilibrium) wheel-rail forces on level rigid track,
+    standing and rolling: rolling adds the spin-creep forces, which do not depend on
+    the speed (xi_sp = -sin(delta)/r0), so q = 0 is an equilibrium at any constant
+    speed. They depend on the contact settings, so every change of those recomputes
+    them."""
+    n_ws = veh.Q0.size
+    gen0, rl0 = [], []
+    for Vref in (0.0, max(1.0, 10 * veh.v_min)):
+        z = np.zeros((n_ws, 5))
+        base = np.zeros((n_ws, 2, 2))
+        gen, wheel, rl = np.zeros((n_ws, 5)), np.zeros((n_ws, 2, 4)), np.zeros((n_ws, 2, 2))
+        wheel_rail_forces(veh.tab, veh.z0, veh.phi0, veh.y_start, veh.dy, veh.r0, veh.a0,
+                          veh.e0, z, z, base, base, np.zeros(n_ws), float(Vref), veh.G,
+                          veh.mu, veh.v_min, veh.fastsim, 20, veh.contact_damping, gen, wheel,
+                          rl, np.zeros(n_ws, np.int64))
+        gen0.append(gen)
+        rl0.append(rl)
+    return veh._replace(gen0=np.array(gen0), rl0=np.array(rl0))
 
 
 def _effective(M, C, K, gamma: float, beta: float, dt: float) -> np.ndarray:
@@ -252,21 +273,7 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
         fastsim=bool(fastsim), contact_damping=float(contact_damping), gamma=float(gamma),
         beta=float(beta), tol=float(tol), max_iter=int(max_iter),
         keep_tangents=bool(keep_tangents), deck_long=bool(deck_longitudinal_loads))
-    # reference (equilibrium) wheel-rail forces on level rigid track, standing and
-    # rolling: rolling adds the spin-creep forces, which do not depend on the speed
-    # (xi_sp = -sin(delta)/r0), so q = 0 is an equilibrium at any constant speed
-    gen0, rl0 = [], []
-    for Vref in (0.0, max(1.0, 10 * v_min)):
-        z = np.zeros((n_ws, 5))
-        base = np.zeros((n_ws, 2, 2))
-        gen, wheel, rl = np.zeros((n_ws, 5)), np.zeros((n_ws, 2, 4)), np.zeros((n_ws, 2, 2))
-        wheel_rail_forces(veh.tab, veh.z0, veh.phi0, veh.y_start, veh.dy, veh.r0, a0, veh.e0,
-                          z, z, base, base, np.zeros(n_ws), float(Vref), veh.G, veh.mu,
-                          veh.v_min, veh.fastsim, 20, veh.contact_damping, gen, wheel, rl,
-                          np.zeros(n_ws, np.int64))
-        gen0.append(gen)
-        rl0.append(rl)
-    veh = veh._replace(gen0=np.array(gen0), rl0=np.array(rl0))
+    veh = _with_equilibrium(veh)
     sampler = DeckSampler(structure.fe)
     offs = np.asarray(rail_offsets, float)
     modal = (_modal_arrays(structure, sampler, offs, sensors, impact, dts)

@@ -3,9 +3,11 @@
 :class:`State` is what evolves (train position and speed, vehicle and bridge
 coordinates, the last wheel-rail and deck forces, the impact time);
 :meth:`State.copy` gives an independent snapshot and :meth:`State.restore` puts one
-back, so a learning loop can branch and rewind. The step's counters (iterations,
-halvings, unconverged steps, re-linearisations) travel with it in two small arrays and
-are read through :class:`Diagnostics`.
+back, so a learning loop can branch and rewind. The contact tangents a coach
+keeps from step to step are part of it too, so a restored state steps exactly as the
+original did. The step's counters (iterations, halvings, unconverged steps,
+re-linearisations) travel with it in two small arrays and are read through
+:class:`Diagnostics`.
 """
 from __future__ import annotations
 
@@ -118,9 +120,10 @@ def initial_state(model, speed_m_s: float, start_x_m: float) -> State:
     rl = (1.0 - wr) * veh.rl0[0] + wr * veh.rl0[1]
     n_b = model.structure.n
     arrays = StateArrays(
-        scal=np.array([0.0, float(start_x_m), float(speed_m_s), np.nan]),
+        scal=np.array([0.0, float(start_x_m), float(speed_m_s), np.nan, np.nan]),
         q=np.zeros((n_c, nd)), v=np.zeros((n_c, nd)), a=np.zeros((n_c, nd)),
         ub=np.zeros(n_b), vb=np.zeros(n_b), ab=np.zeros(n_b),
         rail_force=rl, contact_force=rl.copy(),
-        long_force=np.zeros((veh.ws_coach.size, 2)), count=np.zeros(6, np.int64), stat=np.zeros(1))
+        long_force=np.zeros((veh.ws_coach.size, 2)), kept=np.zeros(n_c, bool),
+        Kinv_kept=np.zeros((n_c, nd, nd)), count=np.zeros(6, np.int64), stat=np.zeros(1))
     return State(arrays)
