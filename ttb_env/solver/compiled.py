@@ -36,6 +36,7 @@ import numpy as np
 from numba import njit
 
 from ..contact.kernel import wheel_rail_forces
+from ..vehicle.model import bumpstop
 from .newmark import history_vectors, newmark_rates
 
 OK, NOT_CONVERGED, DIVERGED, OFF_TABLE, BRIDGE_DIVERGED = 0, 1, 2, 3, 4
@@ -283,14 +284,6 @@ def locate_on_deck(x, elem_x0, elem_L, x_end, on, elem, sloc):
         sloc[n_on] = min(max((xi - elem_x0[e]) / elem_L[e], 0.0), 1.0)
         n_on += 1
     return n_on
-
-
-@njit(cache=True)
-def bumpstop(dd, gap, travel, k_max):
-    s = max(abs(dd) - gap, 0.0)
-    p = min(s, travel)
-    f = k_max * (p * p / (2.0 * travel) + (s - p))
-    return f if dd >= 0.0 else -f
 
 
 @njit(cache=True)

@@ -36,6 +36,7 @@ and runs the same compiled iteration.
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 from time import perf_counter
 
 import numpy as np
@@ -83,7 +84,10 @@ def _workspace(model: Model) -> WorkArrays:
     return wk
 
 
+@lru_cache(maxsize=1)
 def _dummy_modal() -> ModalArrays:
+    """Placeholder modal arrays for the compiled iteration of the full order (which
+    reads its point compliance instead)."""
     z1, z2 = np.zeros(1), np.zeros((1, 1))
     return ModalArrays(z2, z2, np.zeros((1, 1, 1)), z1, z1, z1, 0.0, np.zeros((1, 2, 4, 2, 1)),
                        np.zeros((1, 2, 4, 1)), np.zeros((1, 2, 4, 2, 0)), np.zeros((1, 0)),
@@ -153,8 +157,7 @@ def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverge
     hist = integ.history(bridge)
     if amp:
         hist = hist + model.impact.patterns[:, ex.pier] * amp
-    u_free = integ.solve(hist)
-    vconst = integ.rates(bridge, np.zeros_like(u_free))[0]      # v1 = c1 u1 + vconst
+    vconst = integ.rates(bridge, np.zeros_like(hist))[0]        # v1 = c1 u1 + vconst
     c1 = 0.5 / (0.25 * dt)
     on = np.flatnonzero(model.sampler.on_deck(wk.x))
     n_on = on.size
@@ -171,7 +174,9 @@ def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverge
         # compiled modal step)
         if veh.deck_long:
             B_long = op.point_operator(coef[:, 0:1, :], idx)
-            u_free = integ.solve(hist - B_long.T @ sa.long_force[on].reshape(-1))
+            hist = hist - B_long.T @ sa.long_force[on].reshape(-1)
+    u_free = integ.solve(hist)
+    if n_on:
         W = integ.solve(np.asarray(B.T.todense()))             # (n, 4 n_on)
         n_p = 4 * n_on
         wk.G[:n_p * n_p] = np.asarray(B @ W).ravel()

@@ -17,6 +17,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from .parameters import COACHES, TRAINS, CoachParams
 
@@ -159,13 +160,21 @@ def free_wheelset(m_w: float = 1500.0, I_w=(800.0, 100.0, 800.0), g: float = 9.8
                       length=1.0, name="free-wheelset")
 
 
+@njit(cache=True)
+def bumpstop(d: float, gap: float, travel: float, k_max: float) -> float:
+    """Bumpstop force (N, in the direction of ``d``) for relative lateral displacement
+    ``d`` (m): zero inside the gap, then ``k_max s^2/(2 travel)`` over the progressive
+    travel ``s <= travel`` and linear with ``k_max`` beyond (compiled; the coupled step
+    calls it)."""
+    s = max(abs(d) - gap, 0.0)
+    p = min(s, travel)
+    f = k_max * (p * p / (2.0 * travel) + (s - p))
+    return f if d >= 0.0 else -f
+
+
 def bumpstop_force(d: np.ndarray, gap: float, travel: float, k_max: float) -> np.ndarray:
-    """Bumpstop force (N, opposing ``d``) for relative lateral displacement ``d`` (m):
-    zero inside the gap, then ``k_max s^2/(2 travel)`` over the progressive travel
-    ``s <= travel`` and linear with ``k_max`` beyond."""
-    s = np.maximum(np.abs(d) - gap, 0.0)
-    p = np.minimum(s, travel)
-    return np.sign(d) * (k_max * (p * p / (2 * travel) + (s - p)))
+    """:func:`bumpstop` over an array of displacements."""
+    return np.vectorize(bumpstop, otypes=[float])(d, gap, travel, k_max)
 
 
 @dataclass(frozen=True)
