@@ -305,7 +305,8 @@ def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *
     derailment = None
     done = 0
     tick = perf_counter()
-    for _ in progress_steps((n_steps + chunk - 1) // chunk, f"train-bridge ({model.kind})", progress):
+    for _ in progress_steps((n_steps + chunk - 1) // chunk, f"train-bridge ({model.kind})", progress,
+                            block=chunk, total=n_steps):
         m = min(chunk, n_steps - done)
         try:
             _steps(model, ex, state, done, done + m, n_steps - 1, rec, every, 0.0)
