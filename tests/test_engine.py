@@ -183,3 +183,19 @@ def test_a_restored_state_steps_exactly_as_the_original_even_with_kept_tangents(
     step(model, ex, st, 300, records=again)
     np.testing.assert_array_equal(first.Q, again.Q)
     np.testing.assert_array_equal(first.Y, again.Y)
+
+
+def test_bad_engine_input_is_refused_with_its_name_and_range(case):
+    from ttb_env.solver import step
+    _, model, ex = case
+    with pytest.raises(ValueError, match=r"speed_m_s = -1.0: must be finite and >= 0"):
+        initial_state(model, -1.0, -10.0)
+    st = initial_state(model, 40.0, -10.0)
+    with pytest.raises(ValueError, match=r"accel = nan: must be finite"):
+        step(model, ex, st, 1, accel=float("nan"))
+    with pytest.raises(ValueError, match=r"n = -2: must be >= 0"):
+        step(model, ex, st, -2)
+    with pytest.raises(ValueError, match=r"n_steps = 0: must be >= 1"):
+        simulate(model, ex, st, 0)
+    with pytest.raises(ValueError, match="'dt' is not a solver setting"):
+        model.with_solver(dt=1e-4)

@@ -336,9 +336,10 @@ def contact_forces(veh, q, v, d_rail, v_rail, psi, V1, wk, F):
 @njit(cache=True)
 def tangent_inverse(veh, level, coaches, q, v, d_rail, v_rail, psi, V1, out):
     """Inverse effective matrices ``out[c]`` (nd, nd) of the coaches with
-    ``coaches[c]``: suspension (and rail support) plus the contact linearised by
-    central differences of the kernel about ``q, v`` over the given rails, at the step
-    of ``level``. The kernel is called on those coaches' wheelsets only."""
+    ``coaches[c]``: suspension (and rail support) plus the contact linearised about
+    ``q, v`` over the given rails (one central difference of the kernel per contact
+    dof, along the Newmark direction ``(dq, c1 dq)``), at the step of ``level``. The
+    kernel is called on those coaches' wheelsets only."""
     n_ws = veh.ws_coach.size
     dofs = veh.contact_dofs
     m = dofs.shape[1]

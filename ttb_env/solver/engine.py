@@ -251,6 +251,10 @@ def step(model: Model, excitation: Excitation, state: State, n: int = 1, accel: 
     Raises :class:`WheelsetOffTable` (a derailment: the state stays at the last
     committed step) or :class:`DivergenceError`.
     """
+    if not np.isfinite(accel):
+        raise ValueError(f"accel = {accel!r}: must be finite (m/s^2)")
+    if n < 0:
+        raise ValueError(f"n = {n}: must be >= 0 steps")
     if records is None:
         records, record_every = _last_record(model), max(n, 1)
     _steps(model, excitation.arrays(model), state, 0, n, n - 1, records,
@@ -297,6 +301,8 @@ def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *
     A derailment (a wheelset off its contact table) ends the run and is reported in
     ``TrainResult.derailment`` with what was computed up to it.
     """
+    if n_steps < 1:
+        raise ValueError(f"n_steps = {n_steps}: must be >= 1")
     every = max(int(record_every), 1)
     n_rows = (n_steps - 1) // every + 2
     ex = excitation.arrays(model)

@@ -165,7 +165,7 @@ def _effective(M, C, K, gamma: float, beta: float, dt: float) -> np.ndarray:
 
 
 def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sensors: SensorSet,
-                  impact: ImpactLoads | None, dts: np.ndarray) -> ModalArrays:
+                  obs: np.ndarray, impact: ImpactLoads | None, dts: np.ndarray) -> ModalArrays:
     """The modal bridge for the compiled step: mode shapes at the two rails per deck
     element as cubic monomials in the local coordinate (exact: the Hermite
     interpolation of :class:`~ttb_env.bridge.sampler.DeckSampler` projected on the
@@ -194,8 +194,7 @@ def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sen
     M, C, K = (np.ascontiguousarray(np.asarray(a, float))
                for a in (structure.M, structure.C, structure.K))
     Kinv = np.array([np.linalg.inv(_effective(M, C, K, 0.5, 0.25, dt)) for dt in dts])
-    O = (np.ascontiguousarray(structure.observation(sensors.S)) if sensors.S.shape[0]
-         else np.zeros((0, n)))
+    O = np.ascontiguousarray(obs, float)
     O_res = (np.asarray(sensors.S @ res).reshape(-1, n_res) if n_res and sensors.S.shape[0]
              else np.zeros((O.shape[0], n_res)))
     pattern = (np.ascontiguousarray(impact.generalised) if impact is not None
@@ -276,10 +275,13 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
     veh = _with_equilibrium(veh)
     sampler = DeckSampler(structure.fe)
     offs = np.asarray(rail_offsets, float)
-    modal = (_modal_arrays(structure, sampler, offs, sensors, impact, dts)
+    if sensors.S.shape[0]:
+        obs = structure.observation(sensors.S)
+    else:
+        n = structure.n
+        obs = np.zeros((0, n)) if structure.kind == "reduced" else sp.csr_matrix((0, n))
+    modal = (_modal_arrays(structure, sampler, offs, sensors, obs, impact, dts)
              if structure.kind == "reduced" else None)
-    obs = (structure.observation(sensors.S) if sensors.S.shape[0]
-           else sp.csr_matrix((0, structure.n)))
     return Model(train=train, table=table, structure=structure, sensors=sensors,
                  support=rail_support, rail_offsets=offs, dt=float(dt), veh=veh, modal=modal,
                  sampler=sampler, sensor_obs=obs, impact=impact, thermal=thermal,

@@ -114,6 +114,10 @@ def initial_state(model, speed_m_s: float, start_x_m: float) -> State:
     """The train in equilibrium with its head at ``start_x_m`` on rigid, level track,
     moving at ``speed_m_s``; the bridge at rest. Any start position works: the
     excitation fades its irregularity in from where the run starts."""
+    if not (np.isfinite(speed_m_s) and speed_m_s >= 0.0):
+        raise ValueError(f"speed_m_s = {speed_m_s!r}: must be finite and >= 0 m/s")
+    if not np.isfinite(start_x_m):
+        raise ValueError(f"start_x_m = {start_x_m!r}: must be finite (m)")
     veh = model.veh
     n_c, nd = veh.M.shape[:2]
     wr = 1.0 if speed_m_s >= veh.v_min else speed_m_s / veh.v_min
