@@ -3,6 +3,7 @@ bridge-only run. A run is a pure function of the scenario (overrides and seed in
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from dataclasses import dataclass
@@ -307,12 +308,49 @@ class TrainSetup(NamedTuple):
     n_steps: int              # steps of the scenario's run length
 
 
-def compile_train(s: Scenario, solver: str | None = None, progress: bool = False) -> TrainSetup:
+# scenario fields that build_train_model does not read: they reach a run through
+# excitation_for, the initial state or the post-processing only, so runs differing in
+# them alone can share one Model (campaigns, Gymnasium resets)
+EXCITATION_FIELDS = {
+    "": ("name", "description", "seed", "safety"),
+    "train": ("enabled", "speed_kmh", "start_x_m", "until"),
+    "track": ("irregularity", "vertical_std_mm", "alignment_std_mm", "cross_level_std_mrad",
+              "gauge_std_mm", "wavelength_min_m", "wavelength_max_m", "taper_m", "synthesis",
+              "components"),
+    "event": ("peak_force_MN", "start_time_s", "trigger", "sample_rate_hz", "barge", "bulb",
+              "csv"),
+    "solver": ("duration_s",),
+}
+
+
+def model_key(s: Scenario, solver: str | None = None) -> str:
+    """A SHA-256 of every scenario value the coupled :class:`Model` depends on (all but
+    :data:`EXCITATION_FIELDS`; a vessel impact counts by its pier, height and direction,
+    not by its shape): two scenarios with the same key build identical models."""
+    import hashlib
+    import json
+
+    d = dataclasses.asdict(s)
+    for block, names in EXCITATION_FIELDS.items():
+        node = d[block] if block else d
+        for n in names:
+            node.pop(n, None)
+    if s.event.type in ("barge", "bulb", "csv"):
+        d["event"]["type"] = "impact"
+    d["solver"]["kind"] = solver or s.solver.kind
+    text = json.dumps(d, sort_keys=True, default=str)
+    return hashlib.sha256(text.encode()).hexdigest()
+
+
+def compile_train(s: Scenario, solver: str | None = None, progress: bool = False,
+                  built: tuple | None = None) -> TrainSetup:
     """Model, excitation, initial state and run length (steps) of a train scenario
-    (``progress``: report each build stage on stderr)."""
+    (``progress``: report each build stage on stderr; ``built``: a ``(CompiledBridge,
+    Model)`` of :func:`build_train_model` for a scenario with the same
+    :func:`model_key`, reused instead of building)."""
     from .solver.state import initial_state
 
-    cb, model = build_train_model(s, solver, progress)
+    cb, model = built if built is not None else build_train_model(s, solver, progress)
     ex = excitation_for(s, model, progress)
     n_steps = int(math.ceil(run_length_s(s, model.train.length) / s.solver.dt_s - 1e-9))
     return TrainSetup(cb, model, ex, initial_state(model, s.train.speed_m_s, s.train.start_x_m),
@@ -337,15 +375,17 @@ def _support_info(sup) -> dict:
                for i, d in enumerate(("lateral", "vertical"))}}
 
 
-def run_train(s: Scenario, solver: str | None = None, progress: bool = False) -> TrainRun:
-    """Run a train over the bridge (``train.enabled = true``)."""
+def run_train(s: Scenario, solver: str | None = None, progress: bool = False,
+              built: tuple | None = None) -> TrainRun:
+    """Run a train over the bridge (``train.enabled = true``); ``built`` as in
+    :func:`compile_train` (a model shared by runs of the same :func:`model_key`)."""
     from .safety import Limits, train_summary
     from .solver.engine import simulate
 
     if not s.train.enabled:
         raise ScenarioError("train.enabled = false: use run_bridge for a bridge-only run")
     t0 = time.perf_counter()
-    cb, model, ex, state, n_steps = compile_train(s, solver, progress)
+    cb, model, ex, state, n_steps = compile_train(s, solver, progress, built)
     t_build = time.perf_counter() - t0
     res = simulate(model, ex, state, n_steps, progress=progress)
     sf = s.safety
@@ -353,7 +393,7 @@ def run_train(s: Scenario, solver: str | None = None, progress: bool = False) ->
                     sf.carbody_vertical_limit_m_s2, sf.carbody_lateral_limit_m_s2, sf.sperling_limit)
     bridge_peaks = sensor_peaks(res.sensor_names, res.sensor_disp, res.sensor_acc)
     summary = {"scenario": s.name, "solver": cb.structure.kind, "structure": cb.structure.describe(),
-               "event": _event_info(s, cb.impact), "build_time_s": t_build,
+               "event": _event_info(s, impact_force(s)), "build_time_s": t_build,
                "startup_s": t_build, "simulated_time_s": float(res.time_s[-1]),
                "wall_time_s": res.wall_time_s,
                "bridge": {"sensors": bridge_peaks},

@@ -1,6 +1,12 @@
 """Time integration: the structure protocol, Newmark, bridge-only simulation, and the
 coupled train-bridge engine (:class:`Model`, :class:`Excitation`, :class:`State`,
 :func:`step`, :func:`simulate`)."""
+# The numerical version of the coupled solver: bump it with every change that moves a
+# run's numbers (the reference of tests/test_engine_reference.py is then re-recorded),
+# so that stored campaigns and trained surrogates can tell whether they still describe
+# this solver (surrogates record it; tests/test_surrogate_bundled.py compares).
+SOLVER_VERSION = "2026.12.1"
+
 from .engine import Records, simulate, step
 from .excitation import Excitation, Impact
 from .model import ImpactLoads, Model, build_model
@@ -9,7 +15,7 @@ from .result import TrainResult
 from .state import Diagnostics, State, initial_state
 from .structure import FullOrderStructure, StructureOperator
 
-__all__ = ["Diagnostics", "DivergenceError", "Excitation", "FullOrderStructure", "Impact",
+__all__ = ["SOLVER_VERSION", "Diagnostics", "DivergenceError", "Excitation", "FullOrderStructure", "Impact",
            "ImpactLoads", "Model", "Newmark", "NewmarkState", "Records", "State",
            "StructureOperator", "TrainResult", "WheelsetOffTable", "build_model",
            "initial_state", "simulate", "step"]
