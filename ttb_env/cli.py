@@ -373,6 +373,9 @@ exit status: 0 done, 2 bad scenario or option (nothing is run), 3 the integratio
     from .rl.cli import add_parsers
 
     add_parsers(sub)
+    from surrogates.cli import add_parsers as add_surrogate_parsers
+
+    add_surrogate_parsers(sub)
     return p
 
 
@@ -390,8 +393,9 @@ def main(argv: list[str] | None = None) -> int:
         print(f"ttb: {exc}", file=sys.stderr)
         return 3
     except (ValueError, TypeError, FileNotFoundError, ImportError) as exc:
-        # the environment and RL commands: bad arguments, a missing policy or extra
-        if args.command not in ("env", "rl"):
+        # the environment, RL, campaign and surrogate commands: bad arguments, a missing
+        # policy, store or extra
+        if args.command not in ("env", "rl", "sweep", "surrogate", "map"):
             raise
         hint = (" (install the rl extra: pip install -e '.[rl]')"
                 if isinstance(exc, ImportError) else "")
