@@ -11,12 +11,19 @@ The std in U is the model's own (epistemic) part only. The scatter between irreg
 seeds is irreducible: with it, points on the contour would keep U near 0 however many
 runs are added, and the loop would never stop.
 
-Stopping rule (stated, checked every round): the expected share of the population whose
-safe/unsafe class is wrong, ``mean(Phi(-U_min))`` with ``U_min`` the smaller U of the two
-indices, is at most ``tolerance`` (default 1 %), or ``max_runs`` runs have been added.
-Echard et al. stop at ``min U >= 2``, which is the same test on the worst point alone;
-the mean is used here because a population of thousands always holds a point on the
-contour.
+Stopping rule (stated, checked every round; Schoebi, Sudret & Marelli 2017, "Rare event
+estimation using polynomial-chaos kriging", the stability of the failure-probability
+bounds): with ``Pf0`` the share of the population predicted unsafe by the mean and
+``Pf+`` / ``Pf-`` the shares unsafe at mean + 2 std / mean - 2 std (epistemic std, any
+safety index), stop when
+
+    (Pf+ - Pf-) / Pf0 <= tolerance        (default 0.1)
+
+that is, when the population whose class flips within two standard deviations is a
+small part of the unsafe region; also when no point is unsafe even at mean + 2 std (no
+contour in the space), or when ``max_runs`` runs have been added. Echard et al. stop at
+``min U >= 2``; a population of thousands always holds some point on the contour, so
+that rule alone never holds for a model with an irreducible spread.
 """
 from __future__ import annotations
 
@@ -58,6 +65,23 @@ def u_function(sur: Surrogate, points) -> np.ndarray:
     return U
 
 
+def failure_bounds(sur: Surrogate, points, k: float = 2.0) -> tuple[float, float, float]:
+    """Shares of ``points`` unsafe by the mean, at mean + k std and at mean - k std
+    (epistemic std; unsafe when any safety index reaches its limit)."""
+    comps = sur.predict_components(points)
+    n = len(points) if not isinstance(points, dict) else len(next(iter(points.values())))
+    f0, fp, fm = (np.zeros(n, bool) for _ in range(3))
+    for name in SAFETY_OUTPUTS:
+        lim = sur.limits.get(name)
+        if lim is None or name not in comps:
+            continue
+        mean, _, epi = comps[name]
+        f0 |= mean >= lim
+        fp |= mean + k * epi >= lim
+        fm |= mean - k * epi >= lim
+    return float(f0.mean()), float(fp.mean()), float(fm.mean())
+
+
 def _pick(sur: Surrogate, pool: list[dict], U: np.ndarray, k: int, min_dist: float) -> list[int]:
     """The k lowest-U candidates, each at least ``min_dist`` (in encoded units) from the
     ones picked before it."""
@@ -74,7 +98,7 @@ def _pick(sur: Surrogate, pool: list[dict], U: np.ndarray, k: int, min_dist: flo
 def active_learning(scenario, store, parameters: list[Parameter] | None = None, *,
                     estimator: str = "ensemble", estimator_params: dict | None = None,
                     batch: int = 8, max_runs: int = 64, population: int = 4096,
-                    tolerance: float = 0.01, seed: int = 0, executor=None,
+                    tolerance: float = 0.1, seed: int = 0, executor=None,
                     workers: int | None = None, fixed: dict | None = None,
                     base_overrides=(), min_dist: float = 0.05,
                     progress: bool = True) -> ActiveLearningResult:
@@ -91,14 +115,17 @@ def active_learning(scenario, store, parameters: list[Parameter] | None = None, 
         sur = Surrogate.from_store(st, estimator, **ep)
         pool = list(sample("sobol", params, population, seed * 7919 + rnd, fixed).points)
         U = u_function(sur, pool)
-        emc = float(np.mean(norm.cdf(-U)))
+        pf0, pf_hi, pf_lo = failure_bounds(sur, pool)
+        width = (pf_hi - pf_lo) / pf0 if pf0 > 0 else (0.0 if pf_hi == 0 else np.inf)
         rec = {"round": rnd, "n_train": sur.meta["training_data"]["n_runs"],
-               "expected_misclassification": emc, "min_U": float(U.min()),
-               "share_U_below_2": float(np.mean(U < 2.0)), "runs_added": added}
+               "pf0": pf0, "pf_plus": pf_hi, "pf_minus": pf_lo, "relative_bound_width": width,
+               "expected_misclassification": float(np.mean(norm.cdf(-U))),
+               "min_U": float(U.min()), "runs_added": added}
         res.history.append(rec)
         res.surrogate = sur
-        if emc <= tolerance:
-            res.stopped = f"expected misclassification {emc:.4f} <= {tolerance:g}"
+        if width <= tolerance:
+            res.stopped = (f"(Pf+ - Pf-) / Pf0 = {width:.3f} <= {tolerance:g}" if pf0 > 0 else
+                           "no unsafe point even at mean + 2 std")
             return res
         if added >= max_runs:
             res.stopped = f"budget: {added} runs added (max_runs {max_runs})"

@@ -196,8 +196,8 @@ def cmd_surrogate_active(args) -> int:
         print(json.dumps(d, indent=2))
     else:
         for r in d["rounds"]:
-            print(f"round {r['round']}: {r['n_train']} runs, expected misclassification "
-                  f"{100 * r['expected_misclassification']:.2f} %, min U {r['min_U']:.2f}")
+            print(f"round {r['round']}: {r['n_train']} runs, Pf0 {100 * r['pf0']:.2f} %, "
+                  f"(Pf+ - Pf-) / Pf0 {r['relative_bound_width']:.3f}, min U {r['min_U']:.2f}")
         print(f"stopped: {d['stopped']}")
     return 0
 
@@ -301,8 +301,9 @@ def add_surrogate_parsers(sub) -> None:
     a = gs.add_parser("active", help="add runs where the limit contour is uncertain",
                       description="AK-MCS active learning: fit, score a Sobol population by "
                                   "U = |mean - limit| / epistemic std, run the lowest-U points "
-                                  "into STORE, refit; stop when the expected misclassification "
-                                  "is below --tolerance or after --max-runs runs.")
+                                  "into STORE, refit; stop when the population whose class "
+                                  "flips within 2 std, relative to the unsafe share, is at most "
+                                  "--tolerance, or after --max-runs runs.")
     a.add_argument("scenario", help="the store's scenario (name or TOML path)")
     a.add_argument("--store", required=True, metavar="DIR")
     a.add_argument("--estimator", choices=("ensemble", "gp"), default="ensemble")
@@ -310,8 +311,8 @@ def add_surrogate_parsers(sub) -> None:
     a.add_argument("--batch", type=int, default=8, help="runs per round")
     a.add_argument("--max-runs", type=int, default=64, help="budget of added runs")
     a.add_argument("--population", type=int, default=4096, help="Sobol candidates per round")
-    a.add_argument("--tolerance", type=float, default=0.01,
-                   help="stop at this expected misclassification (default 0.01)")
+    a.add_argument("--tolerance", type=float, default=0.1,
+                   help="stop when (Pf+ - Pf-) / Pf0 is at most this (default 0.1)")
     a.add_argument("--fix", action="append", default=[], metavar="KEY=VALUE")
     a.add_argument("--seed", type=int, default=0)
     a.add_argument("--workers", type=int, default=None)

@@ -90,7 +90,8 @@ def surrogate_map(sur: Surrogate, x: str, y: str, fixed: dict,
 def direct_map(scenario, x: str, y: str, fixed: dict, store, executor=None,
                workers: int | None = None, base_overrides=(), outputs=None,
                progress: bool = True) -> SafetyMap:
-    """The same map by coupled runs on the grid (a campaign into ``store``; resumable)."""
+    """The same map by coupled runs on the grid (a campaign into ``store``; resumable);
+    ``scenario`` is a name, a path or a :func:`~surrogates.campaign.scenario_spec`."""
     from .campaign import run_campaign, scenario_spec
     from .space import grid
     from .store import CampaignStore
@@ -99,7 +100,7 @@ def direct_map(scenario, x: str, y: str, fixed: dict, store, executor=None,
     px, xs = axis(x)
     py, ys = axis(y)
     design = grid([(px, xs), (py, ys)], fixed)
-    spec = scenario_spec(scenario, base_overrides)
+    spec = scenario if isinstance(scenario, dict) else scenario_spec(scenario, base_overrides)
     run_campaign(spec, design, store, executor, workers=workers, progress=progress)
     from .campaign import point_hash
     latest = CampaignStore(store).latest()

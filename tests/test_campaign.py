@@ -239,3 +239,36 @@ def test_sweep_cli_dry_run_and_errors(capsys):
     assert main(["sweep", "sea-bridge-ship-impact", "--grid", "train.sped=1:2:3",
                  "--store", "x"]) == 2
     assert "train.sped" in capsys.readouterr().err
+
+
+def test_active_learning_adds_runs_on_the_contour(tmp_path):
+    """Two rounds on a limit lowered into the data (dQ/Q0 0.5; tolerance 0, so that the
+    budget stops it): the runs added are the population's lowest-U points, recorded as
+    their own design, and the stop says why."""
+    pytest.importorskip("torch")
+    from surrogates.active import active_learning, failure_bounds, u_function
+    from surrogates.surrogate import Surrogate
+
+    spec = scenario_spec("sea-bridge-ship-impact", FAST + ["safety.unloading_limit=0.5"])
+    params = [parse_range("train.speed_kmh=200:216"), parse_range("event.peak_force_MN=5:40")]
+    store = CampaignStore(tmp_path / "s")
+    with cf.ThreadPoolExecutor(1) as ex:
+        run_campaign(spec, sample("lhs", params, 8, seed=1, seeds="per-point"), store, ex,
+                     progress=False)
+        ep = {"n_members": 3, "hidden": (16, 16), "max_epochs": 600}
+        first = Surrogate.from_store(store, **ep)
+        res = active_learning(spec, store, params, estimator_params=ep, batch=2, max_runs=2,
+                              population=256, seed=0, executor=ex, tolerance=0.0,
+                              progress=False)
+    assert [r["runs_added"] for r in res.history] == [0, 2], (res.stopped, res.history)
+    assert res.stopped.startswith("budget")
+    assert len(store.rows()) == 10
+    assert store.metadata()["designs"][-1]["method"] == "active-ak-mcs"
+    added = [r for r in store.rows()[-2:]]
+    pts = [{"train.speed_kmh": r["in.train.speed_kmh"],
+            "event.peak_force_MN": r["in.event.peak_force_MN"]} for r in added]
+    pool = list(sample("sobol", params, 256, 0).points)
+    U_pool = u_function(first, pool)
+    assert np.all(u_function(first, pts) <= np.quantile(U_pool, 0.05))
+    pf0, hi, lo = failure_bounds(first, pool)
+    assert 0.0 <= lo <= pf0 <= hi <= 1.0
