@@ -9,7 +9,8 @@ between irregularity seeds).
 - :class:`DeepEnsemble` (Lakshminarayanan, Pritzel & Blundell 2017, "Simple and scalable
   predictive uncertainty estimation using deep ensembles"): ``n_members`` MLPs, each
   giving a mean and a variance per output, trained on the Gaussian negative
-  log-likelihood from its own initialisation, with its own early-stopping split. The
+  log-likelihood (optionally beta-NLL) from its own initialisation, with its own
+  early-stopping split. The
   prediction is the mixture: mean of the member means; variance = mean of the member
   variances (aleatoric: the data's scatter) + variance of the member means (epistemic:
   disagreement, large away from the data). :meth:`DeepEnsemble.predict_components`
@@ -63,13 +64,21 @@ class DeepEnsemble(RegressorMixin, BaseEstimator):
         weights are kept).
     min_std : float
         Floor of a member's predicted std, in standardised target units.
+    beta : float
+        beta-NLL weight (Seitzer et al. 2022, "On the pitfalls of heteroscedastic
+        uncertainty estimation with probabilistic neural networks"): each point's
+        negative log-likelihood is weighted by its predicted variance to the power beta
+        (not differentiated). 0 is the plain Gaussian NLL, which learns the mean poorly
+        where the scatter is large (residuals there count 1/variance); 0.5 restores
+        part of their weight; 1 weights the mean as least squares does.
     random_state : int
         Seed of the initialisations and splits.
     """
 
     def __init__(self, n_members: int = 5, hidden: tuple = (64, 64), max_epochs: int = 3000,
                  lr: float = 3e-3, weight_decay: float = 1e-4, validation_fraction: float = 0.15,
-                 patience: int = 300, min_std: float = 1e-3, random_state: int = 0):
+                 patience: int = 300, min_std: float = 1e-3, beta: float = 0.0,
+                 random_state: int = 0):
         self.n_members = n_members
         self.hidden = hidden
         self.max_epochs = max_epochs
@@ -78,6 +87,7 @@ class DeepEnsemble(RegressorMixin, BaseEstimator):
         self.validation_fraction = validation_fraction
         self.patience = patience
         self.min_std = min_std
+        self.beta = beta
         self.random_state = random_state
 
     # the network of one member: X -> (mean, raw variance) per output
@@ -118,7 +128,12 @@ class DeepEnsemble(RegressorMixin, BaseEstimator):
         Ys = (Y - self.y_mean_) / self.y_scale_
         rng = np.random.default_rng(self.random_state)
         Xt, Yt = torch.from_numpy(X), torch.from_numpy(Ys)
-        nll = torch.nn.GaussianNLLLoss(full=False, reduction="mean")
+        beta = float(self.beta)
+
+        def nll(mu, y, var, b=beta):
+            point = 0.5 * (torch.log(var) + (y - mu) ** 2 / var)
+            return (point * var.detach() ** b).mean() if b else point.mean()
+
         self.members_, self.epochs_ = [], []
         for m in range(self.n_members):
             torch.manual_seed(int(rng.integers(2**31)))
@@ -137,7 +152,7 @@ class DeepEnsemble(RegressorMixin, BaseEstimator):
                 if n_val:
                     with torch.no_grad():
                         mu, var = self._heads(net, Xt[val])
-                        vl = float(nll(mu, Yt[val], var))
+                        vl = float(nll(mu, Yt[val], var, 0.0))   # stop on the plain NLL
                     if vl < best - 1e-6:
                         best, since = vl, 0
                         best_state = {kk: v.clone() for kk, v in net.state_dict().items()}

@@ -155,6 +155,30 @@ class Surrogate:
         """Fit a surrogate to the successful runs of ``store`` (a folder or
         :class:`CampaignStore`); ``outputs`` is a list of run-JSON names (default: the
         indices of :data:`OUTPUTS` present in the store); ``params`` go to the estimator."""
+        sur, X, Y, st, rows = cls._prepare(store, outputs)
+        if estimator not in ESTIMATORS:
+            raise ValueError(f"estimator {estimator!r}: one of {', '.join(ESTIMATORS)}")
+        sur.estimator = ESTIMATORS[estimator](**params).fit(X, Y)
+        fixed = {c[len(INPUT_PREFIX):]: rows[0][c] for c in rows[0]
+                 if c.startswith(INPUT_PREFIX)
+                 and c[len(INPUT_PREFIX):] not in sur.keys + [SEED_KEY]}
+        meta = st.metadata()
+        sur.meta = {
+            "estimator": estimator, "scenario": meta["scenario"]["name"],
+            "scenario_hash": meta["scenario_hash"], "fixed_inputs": fixed,
+            "scenario_train": _scenario_train(meta["scenario"], fixed),
+            "training_data": {"store": str(st.path), "n_runs": int(X.shape[0]),
+                              "n_dropped_nonfinite": len(rows) - int(X.shape[0]),
+                              "sha256": data_hash(X, Y)},
+            "campaign_solver_versions": sorted({r["solver_version"] for r in rows}),
+            "package_version": PACKAGE_VERSION, "solver_version": SOLVER_VERSION,
+            "created": datetime.now(timezone.utc).isoformat(timespec="seconds")}
+        return sur
+
+    @classmethod
+    def _prepare(cls, store, outputs=None):
+        """An unfitted surrogate of ``store`` and its training data ``(sur, X, Y, store,
+        rows)`` (rows with a non-finite index are left out of X and Y)."""
         st = store if isinstance(store, CampaignStore) else CampaignStore(store)
         params_ = store_parameters(st)
         table = st.table("ok")
@@ -183,25 +207,7 @@ class Surrogate:
                 for o in wanted]
         sur = cls(params_, outs, None)
         X, _ = sur.encode([p for p, k in zip(pts, keep) if k])
-        Y = Y[keep]
-        if estimator not in ESTIMATORS:
-            raise ValueError(f"estimator {estimator!r}: one of {', '.join(ESTIMATORS)}")
-        sur.estimator = ESTIMATORS[estimator](**params).fit(X, Y)
-        fixed = {c[len(INPUT_PREFIX):]: table.column(c)[0].as_py() for c in table.column_names
-                 if c.startswith(INPUT_PREFIX)
-                 and c[len(INPUT_PREFIX):] not in sur.keys + [SEED_KEY]}
-        meta = st.metadata()
-        sur.meta = {
-            "estimator": estimator, "scenario": meta["scenario"]["name"],
-            "scenario_hash": meta["scenario_hash"], "fixed_inputs": fixed,
-            "scenario_train": _scenario_train(meta["scenario"], fixed),
-            "training_data": {"store": str(st.path), "n_runs": int(keep.sum()),
-                              "n_dropped_nonfinite": int((~keep).sum()),
-                              "sha256": data_hash(X, Y)},
-            "campaign_solver_versions": sorted({r["solver_version"] for r in rows}),
-            "package_version": PACKAGE_VERSION, "solver_version": SOLVER_VERSION,
-            "created": datetime.now(timezone.utc).isoformat(timespec="seconds")}
-        return sur
+        return sur, X, Y[keep], st, rows
 
     # ------------------------------------------------------------------ prediction
     def predict(self, points, return_std: bool = True) -> dict:
@@ -277,6 +283,31 @@ def data_hash(X: np.ndarray, Y: np.ndarray) -> str:
 
 
 # ---------------------------------------------------------------------- held-out checks
+def cross_validate(store, estimator: str = "ensemble", folds: int = 5, seed: int = 0,
+                   outputs=None, **params) -> dict:
+    """K-fold cross-validation on the training store alone (for choosing
+    hyper-parameters without touching a held-out campaign): per output, the R2, the
+    share within 2 std and the mean Gaussian negative log-likelihood (a proper score
+    of mean and std together) of the out-of-fold predictions."""
+    sur, X, Y, _, _ = Surrogate._prepare(store, outputs)
+    rng = np.random.default_rng(seed)
+    fold = rng.permutation(X.shape[0]) % folds
+    M, S = np.zeros_like(Y), np.zeros_like(Y)
+    for k in range(folds):
+        est = ESTIMATORS[estimator](**params).fit(X[fold != k], Y[fold != k])
+        m, s = est.predict(X[fold == k], return_std=True)
+        M[fold == k], S[fold == k] = m.reshape(-1, Y.shape[1]), s.reshape(-1, Y.shape[1])
+    out = {}
+    for j, o in enumerate(sur.outputs):
+        res, s = Y[:, j] - M[:, j], S[:, j]
+        out[o["name"]] = {"r2": 1.0 - float(np.sum(res**2) / np.sum((Y[:, j] - Y[:, j].mean())**2)),
+                          "within_2_std": float(np.mean(np.abs(res) <= 2 * s)),
+                          "nll": float(np.mean(0.5 * np.log(2 * np.pi * s**2) + 0.5 * (res / s)**2))}
+    return {"folds": folds, "n_runs": int(X.shape[0]), "estimator": estimator,
+            "params": {k: (list(v) if isinstance(v, tuple) else v) for k, v in params.items()},
+            "outputs": out}
+
+
 def evaluate(sur: Surrogate, store, n_std: float = 2.0) -> dict:
     """Accuracy on the runs of another store (held out: drawn by another seed).
 

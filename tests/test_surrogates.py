@@ -223,3 +223,30 @@ def test_surrogate_cli_train_predict_map(fake, tmp_path, capsys):
     assert main(["surrogate", "predict", str(tmp_path / "m"), "--set", "train.speed=1"]) == 2
     assert "not an input" in capsys.readouterr().err
     assert main(["surrogate", "predict", str(tmp_path / "nothing")]) == 2
+
+
+def test_cross_validation_scores_out_of_fold(fake):
+    from surrogates.surrogate import cross_validate
+
+    _, train, _, _ = fake
+    cv = cross_validate(train, "ensemble", folds=3, n_members=2, hidden=(32, 32), max_epochs=800)
+    d = cv["outputs"]["max_unloading_ratio"]
+    assert cv["n_runs"] == 200 and cv["folds"] == 3
+    # dQ/Q0 = 0.2 + 0.02 F with 0.02 scatter: ceiling 0.99, NLL of N(0, 0.02) about -2.5
+    assert d["r2"] > 0.95 and 0.85 <= d["within_2_std"] <= 1.0
+    assert -3.0 < d["nll"] < -2.0
+
+
+def test_beta_nll_learns_mean_and_scatter():
+    """beta-NLL (beta = 0.5, Seitzer et al. 2022) on data whose scatter grows 16-fold:
+    the mean within 0.1 of the truth in the noisy half (noise 0.32 over ~200 points),
+    the aleatoric std following the scatter (early stopping on the plain NLL)."""
+    rng = np.random.default_rng(5)
+    x = rng.uniform(0, 1, 400)
+    y = 2 * x + rng.normal(0, 0.02 + 0.3 * (x > 0.5))
+    est = DeepEnsemble(n_members=3, hidden=(32, 32), max_epochs=1500, beta=0.5,
+                       random_state=0).fit(x[:, None], y)
+    xt = np.linspace(0.55, 0.95, 50)[:, None]
+    assert np.sqrt(np.mean((est.predict(xt) - 2 * xt[:, 0]) ** 2)) < 0.1
+    _, alea, _ = est.predict_components(np.array([[0.25], [0.75]]))
+    assert alea[1, 0] > 5 * alea[0, 0]
