@@ -134,7 +134,7 @@ def active_learning(scenario, store, parameters: list[Parameter] | None = None, 
         idx = _pick(sur, pool, U, k, min_dist)
         pts = _with_seeds([pool[i] for i in idx], "per-point",
                           np.random.default_rng([seed, 3, rnd]))
-        design = Design(tuple(params), tuple(pts), "active-ak-mcs", seed)
+        design = Design(tuple(params), tuple(pts), f"active-ak-mcs-round-{rnd}", seed)
         run_campaign(spec, design, st, executor, workers=workers, progress=progress)
         added += len(pts)
         rnd += 1

@@ -262,11 +262,15 @@ def cmd_map(args) -> int:
 
 
 def _direct_n(text: str) -> tuple[int, int]:
+    import argparse
+
     try:
-        a, b = text.lower().split("x")
-        return int(a), int(b)
+        a, b = (int(v) for v in text.lower().split("x"))
     except ValueError:
-        raise SystemExit(f"ttb map: --direct-n {text!r}: expected NXxNY, e.g. 7x6") from None
+        raise argparse.ArgumentTypeError(f"{text!r}: expected NXxNY, e.g. 7x6") from None
+    if a < 2 or b < 2:
+        raise argparse.ArgumentTypeError(f"{text!r}: at least 2 x 2 points")
+    return a, b
 
 
 def add_surrogate_parsers(sub) -> None:

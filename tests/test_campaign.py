@@ -263,7 +263,7 @@ def test_active_learning_adds_runs_on_the_contour(tmp_path):
     assert [r["runs_added"] for r in res.history] == [0, 2], (res.stopped, res.history)
     assert res.stopped.startswith("budget")
     assert len(store.rows()) == 10
-    assert store.metadata()["designs"][-1]["method"] == "active-ak-mcs"
+    assert store.metadata()["designs"][-1]["method"] == "active-ak-mcs-round-0"
     added = [r for r in store.rows()[-2:]]
     pts = [{"train.speed_kmh": r["in.train.speed_kmh"],
             "event.peak_force_MN": r["in.event.peak_force_MN"]} for r in added]

@@ -1,0 +1,83 @@
+"""The bundled case-A surrogate: present after install, recorded against this solver, its
+stored runs reproduced by the solver, and usable from the CLI."""
+from __future__ import annotations
+
+import csv
+import json
+
+import pytest
+
+from surrogates.bundled import bundled, resolve
+from ttb_env import __version__
+from ttb_env.solver import SOLVER_VERSION
+
+pytest.importorskip("torch")
+REBUILD = "python scripts/build_case_a_surrogate.py (docs/surrogates.md)"
+
+
+@pytest.fixture(scope="module")
+def meta():
+    assert "case-a" in bundled(), "the case-A surrogate is not bundled"
+    return json.loads((resolve("case-a") / "metadata.json").read_text())
+
+
+def test_bundled_model_matches_this_solver(meta):
+    assert meta["solver_version"] == SOLVER_VERSION, (
+        f"the bundled case-A surrogate was trained with solver {meta['solver_version']}, the "
+        f"solver is {SOLVER_VERSION}: rebuild it with {REBUILD}")
+    assert meta["campaign_solver_versions"] == [SOLVER_VERSION]
+    assert meta["package_version"] == __version__
+
+
+def test_bundled_model_covers_the_case_a_space(meta):
+    ins = {d["key"]: d for d in meta["inputs"]}
+    assert (ins["train.speed_kmh"]["low"], ins["train.speed_kmh"]["high"]) == (72.0, 216.0)
+    assert (ins["event.peak_force_MN"]["low"], ins["event.peak_force_MN"]["high"]) == (5.0, 40.0)
+    assert sorted(ins["event.type"]["levels"]) == ["barge", "bulb"]
+    assert sorted(ins["contact.profile"]["levels"]) == ["new", "worn"]
+    assert meta["scenario"] == "sea-bridge-ship-impact"
+
+
+def test_a_stored_run_is_reproduced_by_the_solver():
+    """The fastest held-out run of the bundled campaign, rerun now: the solver that made
+    the training data is the solver installed (a change that moves results without a
+    SOLVER_VERSION bump fails here). Tolerance 1e-6 relative: the same code on another
+    CPU may round BLAS sums differently; the coupling iteration stops at 1e-4 Q0, so
+    such differences stay far below it."""
+    from ttb_env.simulation import run
+
+    with open(resolve("case-a") / "runs.csv") as fh:
+        rows = [r for r in csv.DictReader(fh) if r["campaign"] == "heldout"]
+    r = min(rows, key=lambda r: float(r["run_time_s"]))
+    sets = [f"train.speed_kmh={float(r['in.train.speed_kmh'])!r}",
+            f"event.peak_force_MN={float(r['in.event.peak_force_MN'])!r}",
+            f"event.type=\"{r['in.event.type']}\"", f"contact.profile=\"{r['in.contact.profile']}\"",
+            f"seed={int(r['in.seed'])}"]
+    s = run("sea-bridge-ship-impact", sets)["train"]
+    assert s["max_derailment_coefficient"] == pytest.approx(
+        float(r["train.max_derailment_coefficient"]), rel=1e-6), REBUILD
+    assert s["max_unloading_ratio"] == pytest.approx(float(r["train.max_unloading_ratio"]),
+                                                     rel=1e-6), REBUILD
+
+
+def test_map_and_predict_case_a_from_the_cli(tmp_path, capsys):
+    from ttb_env.cli import main
+
+    assert main(["surrogate", "predict", "case-a", "--set", "train.speed_kmh=150", "--set",
+                 "event.peak_force_MN=40", "--set", "event.type=bulb", "--set",
+                 "contact.profile=new", "--json"]) == 0
+    p = json.loads(capsys.readouterr().out)
+    assert p["in_range"] is True
+    for name in ("max_derailment_coefficient", "max_unloading_ratio"):
+        assert p[name]["std"] > 0 and 0 < p[name]["mean"] < 2
+    assert main(["map", "case-a", "--x", "train.speed_kmh=72:216:30", "--y",
+                 "event.peak_force_MN=5:40:30", "--fix", "event.type=bulb", "--fix",
+                 "contact.profile=worn", "--out", str(tmp_path), "--json"]) == 0
+    out = json.loads(capsys.readouterr().out)
+    assert (tmp_path / "map.png").stat().st_size > 10_000
+    assert len(out["map"]["limit_contours"]["max_unloading_ratio"]) == 30
+    # outside the training ranges: refused, with the ranges named
+    assert main(["map", "case-a", "--x", "train.speed_kmh=72:300:10", "--y",
+                 "event.peak_force_MN=5:40:10", "--fix", "event.type=bulb", "--fix",
+                 "contact.profile=worn", "--out", str(tmp_path / "x")]) == 2
+    assert "train.speed_kmh 72..216" in capsys.readouterr().err
