@@ -113,6 +113,8 @@ def active_learning(scenario, store, parameters: list[Parameter] | None = None, 
     res = ActiveLearningResult(None)
     while True:
         sur = Surrogate.from_store(st, estimator, **ep)
+        if fixed is None:                 # the store's fixed inputs (its --fix values)
+            fixed = dict(sur.meta.get("fixed_inputs") or {})
         pool = list(sample("sobol", params, population, seed * 7919 + rnd, fixed).points)
         U = u_function(sur, pool)
         pf0, pf_hi, pf_lo = failure_bounds(sur, pool)

@@ -25,12 +25,14 @@ from __future__ import annotations
 
 import concurrent.futures as cf
 import contextlib
+from concurrent.futures.process import BrokenProcessPool
 import hashlib
 import json
 import multiprocessing
 import os
 import socket
 import sys
+import threading
 import time
 from collections import OrderedDict
 from dataclasses import dataclass, field
@@ -40,23 +42,33 @@ from pathlib import Path
 from tqdm.auto import tqdm
 
 from ttb_env import __version__ as PACKAGE_VERSION
-from ttb_env.scenario import Scenario, ScenarioError, apply_overrides, read_raw, validate
+from ttb_env.scenario import (Scenario, ScenarioError, apply_overrides, load, read_raw,
+                              validate)
 from ttb_env.solver import SOLVER_VERSION
 
-from .space import Design, overrides
+from .space import Design, _py, overrides
 from .store import INPUT_PREFIX, CampaignStore, flatten
 
 
 # ---------------------------------------------------------------------- scenario
 def scenario_spec(scenario: str | os.PathLike, base_overrides=()) -> dict:
     """What workers need to rebuild the scenario anywhere: its raw data (not a path, so a
-    Dask worker on another machine needs no copy of the file) and the base overrides,
+    Dask worker on another machine needs no copy of the TOML file; a CSV force record
+    is referred to by its absolute path and hashed by content) and the base overrides,
     validated here."""
     data, path = read_raw(scenario)
     s = validate(apply_overrides(data, list(base_overrides)))
+    extra = {}
+    if s.event.type == "csv":
+        # the force record by absolute path (workers elsewhere need the file there) and
+        # by content (an edited record is another campaign)
+        csv = load(scenario, list(base_overrides)).event.csv
+        data = apply_overrides(data, [f'event.csv="{csv}"'])
+        extra["csv_sha256"] = hashlib.sha256(Path(csv).read_bytes()).hexdigest()
     spec = {"name": s.name, "source": str(scenario), "data": data,
             "overrides": list(base_overrides)}
-    spec["hash"] = hashlib.sha256(json.dumps({"data": data, "overrides": spec["overrides"]},
+    spec["hash"] = hashlib.sha256(json.dumps({"data": data, "overrides": spec["overrides"],
+                                              **extra},
                                              sort_keys=True, default=str).encode()).hexdigest()
     return spec
 
@@ -66,29 +78,45 @@ def point_scenario(spec: dict, point: dict) -> Scenario:
     return validate(apply_overrides(spec["data"], spec["overrides"] + overrides(point)))
 
 
+def _canonical(v):
+    """The hashed form of an input value: numpy scalars as Python ones, whole floats as
+    ints (``150``, ``150.0`` and ``np.float64(150)`` are one point)."""
+    v = _py(v)
+    if isinstance(v, float) and v.is_integer():
+        return int(v)
+    return v
+
+
 def point_hash(spec: dict, point: dict) -> str:
     """SHA-256 of (scenario, inputs with the seed, package version, solver version)."""
-    text = json.dumps({"scenario": spec["hash"], "inputs": point, "package": PACKAGE_VERSION,
-                       "solver": SOLVER_VERSION}, sort_keys=True, default=str)
+    text = json.dumps({"scenario": spec["hash"],
+                       "inputs": {k: _canonical(v) for k, v in point.items()},
+                       "package": PACKAGE_VERSION, "solver": SOLVER_VERSION},
+                      sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
 
 
 # ---------------------------------------------------------------------- worker
-_MODELS: "OrderedDict[str, tuple]" = OrderedDict()
+# one cache per thread: a model's workspace (scratch arrays, tangents) is not shared
+# between concurrent runs (a Dask worker may run several tasks in threads)
+_LOCAL = threading.local()
 _MODELS_KEPT = 4
 
 
 def _model_for(s: Scenario) -> tuple:
     from ttb_env.simulation import build_train_model, model_key
 
+    models = getattr(_LOCAL, "models", None)
+    if models is None:
+        models = _LOCAL.models = OrderedDict()
     key = model_key(s)
-    if key in _MODELS:
-        _MODELS.move_to_end(key)
-        return _MODELS[key]
+    if key in models:
+        models.move_to_end(key)
+        return models[key]
     built = build_train_model(s)
-    _MODELS[key] = built
-    while len(_MODELS) > _MODELS_KEPT:
-        _MODELS.popitem(last=False)
+    models[key] = built
+    while len(models) > _MODELS_KEPT:
+        models.popitem(last=False)
     return built
 
 
@@ -279,7 +307,7 @@ def run_campaign(scenario, points, store, executor: cf.Executor | None = None, *
             if len(buffer) >= chunk_size or time.monotonic() - last_flush > flush_s:
                 flush()
         flush()
-    except (cf.process.BrokenProcessPool, KeyboardInterrupt, cf.CancelledError) as exc:
+    except (BrokenProcessPool, KeyboardInterrupt, cf.CancelledError) as exc:
         flush()
         for f in futures:
             f.cancel()

@@ -88,7 +88,7 @@ def add_parsers(sub) -> None:
     s.add_argument("--vary", action="append", default=[], metavar="KEY=A:B|KEY=l1,l2",
                    help="an input of --lhs/--sobol: a range or categorical levels; repeat")
     s.add_argument("--fix", action="append", default=[], metavar="KEY=VALUE",
-                   help="a scenario value for every point (part of the campaign's scenario)")
+                   help="a scenario value for every point (stored as an input of each run)")
     s.add_argument("--seeds", default=None, metavar="per-point|K",
                    help="irregularity seeds: one drawn per point, or K per point "
                         "(default: the scenario's seed)")
@@ -223,9 +223,13 @@ def cmd_map(args) -> int:
 
         scen = args.scenario or sur.meta.get("scenario")
         spec = scenario_spec(scen)
-        if spec["hash"] != sur.meta.get("scenario_hash") and not args.scenario:
-            raise ValueError(f"--direct: scenario {scen!r} has changed since the surrogate was "
-                             "trained (hash differs); give the scenario with --scenario")
+        if spec["hash"] != sur.meta.get("scenario_hash"):
+            if not args.scenario:
+                raise ValueError(f"--direct: scenario {scen!r} is not the one the surrogate was "
+                                 "trained on (its hash differs); give the scenario file with "
+                                 "--scenario")
+            print(f"ttb: warning: --scenario {scen!r} is not the surrogate's training scenario "
+                  "(hash differs): the comparison is between two scenarios", file=sys.stderr)
         nx, ny = args.direct_n
         kx, ky = args.x.split("=")[0], args.y.split("=")[0]
         ax_x = ":".join(args.x.split("=")[1].split(":")[:2]) + f":{nx}"

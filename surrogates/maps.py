@@ -61,6 +61,10 @@ def surrogate_map(sur: Surrogate, x: str, y: str, fixed: dict,
     inputs ``fixed``; out-of-range axes raise unless ``allow_extrapolation``."""
     px, xs = axis(x)
     py, ys = axis(y)
+    for key in (px.key, py.key):
+        if key not in sur.keys:
+            raise ValueError(f"map axis {key}: not an input of the surrogate "
+                             f"({', '.join(sur.keys)})")
     missing = [k for k in sur.keys if k not in (px.key, py.key) and k not in fixed]
     if missing:
         raise ValueError(f"map: fix the other inputs with --fix: {', '.join(missing)}")
@@ -123,22 +127,23 @@ def direct_map(scenario, x: str, y: str, fixed: dict, store, executor=None,
 
 def limit_contour(m: SafetyMap, name: str) -> list[float | None]:
     """For each y of the map, the smallest x at which ``name`` reaches its limit (linear
-    interpolation between grid points; None where it stays below)."""
+    interpolation between finite grid points; None where it stays below)."""
     lim = m.limits.get(name)
     v = m.mean[name]
     out = []
     for row in v:
         xs = None
-        if lim is not None and np.isfinite(row).any():
-            above = row >= lim
-            if above[0]:
-                xs = float(m.x[0])
-            else:
-                idx = np.nonzero(above)[0]
-                if idx.size:
-                    j = idx[0]
-                    f = (lim - row[j - 1]) / (row[j] - row[j - 1])
-                    xs = float(m.x[j - 1] + f * (m.x[j] - m.x[j - 1]))
+        ok = np.nonzero(np.isfinite(row))[0]        # a failed direct run is a gap
+        if lim is not None and ok.size:
+            r, x = row[ok], m.x[ok]
+            idx = np.nonzero(r >= lim)[0]
+            if idx.size:
+                j = idx[0]
+                if j == 0:
+                    xs = float(x[0])
+                else:
+                    f = (lim - r[j - 1]) / (r[j] - r[j - 1])
+                    xs = float(x[j - 1] + f * (x[j] - x[j - 1]))
         out.append(xs)
     return out
 
@@ -157,6 +162,8 @@ def compare(sur_map: SafetyMap, direct: SafetyMap) -> dict:
         s = f(np.column_stack([Yg.ravel(), Xg.ravel()])).reshape(Yg.shape)
         diff = s - direct.mean[name]
         ok = np.isfinite(diff)
+        if not ok.any():
+            continue
         sur_c = limit_contour(SafetyMap(sur_map.x_key, sur_map.y_key, direct.x, direct.y, {},
                                         {name: s}, limits=direct.limits), name)
         dir_c = limit_contour(direct, name)

@@ -84,9 +84,12 @@ class Parameter:
                    bool(d.get("integer", False)), d.get("unit", ""))
 
     def scale(self, u: np.ndarray) -> np.ndarray:
-        """Map unit-interval samples onto the range (rounded for integer parameters)."""
-        x = self.low + np.asarray(u, float) * (self.high - self.low)
-        return np.round(x) if self.integer else x
+        """Map unit-interval samples onto the range; an integer parameter takes each of
+        its values on an equal share of the interval."""
+        u = np.asarray(u, float)
+        if self.integer:
+            return np.minimum(np.floor(self.low + u * (self.high - self.low + 1)), self.high)
+        return self.low + u * (self.high - self.low)
 
 
 def schema_units() -> dict[str, dict]:
@@ -255,6 +258,7 @@ def overrides(point: dict) -> list[str]:
     """``--set`` items of a point (strings quoted as TOML strings)."""
     out = []
     for k, v in point.items():
+        v = _py(v)
         if isinstance(v, bool):
             out.append(f"{k}={'true' if v else 'false'}")
         elif isinstance(v, str):

@@ -73,6 +73,19 @@ def store_parameters(store: CampaignStore) -> list[Parameter]:
     return list(by.values())
 
 
+def _same(values: np.ndarray, level) -> np.ndarray:
+    """Which values are the level (numbers compared as numbers: 100 is 100.0)."""
+    if isinstance(level, (int, float)) and not isinstance(level, bool):
+        out = np.zeros(len(values), bool)
+        for i, x in enumerate(values):
+            try:
+                out[i] = float(x) == float(level)
+            except (TypeError, ValueError):
+                pass
+        return out
+    return np.array([str(x) == str(level) for x in values], bool)
+
+
 def _limits_from(table) -> dict:
     out = {}
     for col, name, _, ex in OUTPUTS:
@@ -133,12 +146,12 @@ class Surrogate:
         for p in self.parameters:
             v = cols[p.key]
             if p.categorical:
-                known = {str(lv) for lv in p.levels}
-                bad = sorted({str(x) for x in v} - known)
-                if bad:
-                    raise ValueError(f"{p.key} = {bad[0]!r}: the surrogate knows only "
+                hits = [_same(v, lv) for lv in p.levels]
+                known = np.any(hits, axis=0)
+                if not known.all():
+                    raise ValueError(f"{p.key} = {v[~known][0]!r}: the surrogate knows only "
                                      f"{', '.join(map(str, p.levels))}")
-                feats += [(v.astype(str) == str(lv)).astype(float) for lv in p.levels]
+                feats += [h.astype(float) for h in hits]
                 inr = np.ones(len(v), bool)
             else:
                 x = v.astype(float)
@@ -199,6 +212,10 @@ class Surrogate:
                     raise ValueError(f"{st.path}: input {c[len(INPUT_PREFIX):]} varies "
                                      "between runs but is in no recorded design")
         rows = table.to_pylist()
+        versions = {(r["package_version"], r["solver_version"]) for r in rows}
+        if len(versions) > 1:
+            raise ValueError(f"{st.path}: runs of several code versions {sorted(versions)}; "
+                             "a surrogate learns one solver: use a store of one version")
         pts = [{p.key: r[INPUT_PREFIX + p.key] for p in params_} for r in rows]
         Y = np.array([[r[o[0]] for o in wanted] for r in rows], float)
         keep = np.isfinite(Y).all(1)

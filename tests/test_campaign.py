@@ -3,8 +3,6 @@ after a killed worker with nothing lost or duplicated, failures and retries, Das
 from __future__ import annotations
 
 import concurrent.futures as cf
-import dataclasses
-import math
 import os
 import signal
 import threading
@@ -121,13 +119,36 @@ def test_a_shared_model_gives_the_fresh_run(fast_spec):
     """A worker's cached model (built for another point) gives bit-identical indices."""
     from ttb_env.simulation import run
 
-    run_point(fast_spec, {"train.speed_kmh": 216.0, "event.type": "bulb", "seed": 3})
+    # the first run leaves its tangents in the same 0.1 m/s speed bin as the second's
+    run_point(fast_spec, {"train.speed_kmh": 205.01, "event.type": "bulb", "seed": 3})
     p = {"train.speed_kmh": 205.0, "event.peak_force_MN": 33.0, "seed": 11}
     shared = run_point(fast_spec, p)
     assert shared["status"] == "ok"
     fresh = run("sea-bridge-ship-impact", FAST + ["train.speed_kmh=205.0",
                                                   "event.peak_force_MN=33.0", "seed=11"])
     assert _indices(shared["summary"]) == _indices(fresh)
+
+
+def test_a_point_hashes_by_value(fast_spec):
+    """150, 150.0 and np.float64(150) are one point (one run, one row)."""
+    from surrogates.space import overrides
+
+    h = {point_hash(fast_spec, {"train.speed_kmh": v, "seed": s})
+         for v in (150, 150.0, np.float64(150.0)) for s in (3, np.int64(3))}
+    assert len(h) == 1
+    assert point_hash(fast_spec, {"train.speed_kmh": 150.5}) != point_hash(
+        fast_spec, {"train.speed_kmh": 150})
+    assert overrides({"train.speed_kmh": np.float64(100.0), "seed": np.int64(2)}) == [
+        "train.speed_kmh=100.0", "seed=2"]
+
+
+def test_integer_parameters_take_every_value_equally():
+    from surrogates import Parameter
+
+    p = Parameter("train.n_coaches", 1, 4, integer=True)
+    v = p.scale(np.linspace(0, 1, 4001))
+    counts = [int(np.sum(v == k)) for k in (1, 2, 3, 4)]
+    assert sum(counts) == 4001 and max(counts) - min(counts) <= 2
 
 
 # ---------------------------------------------------------------------- store, resume

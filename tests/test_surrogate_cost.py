@@ -83,3 +83,9 @@ def test_a_train_unlike_the_campaigns_is_refused(env, sur):
                       {"scenario_train": {"consist": "case-a-double-deck", "n_coaches": 8}})
     with pytest.raises(ValueError, match="8 coaches"):
         SurrogateCost(env, other)
+
+
+def test_levels_the_surrogate_never_saw_are_refused(sur):
+    env = ShipImpactSpeedControlEnv(coaches=1, approach_m=20.0, profiles=("new", "mbench"))
+    with pytest.raises(ValueError, match="mbench"):
+        SurrogateCost(env, sur)

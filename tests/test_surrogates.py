@@ -178,6 +178,26 @@ def test_limit_contour_is_interpolated_exactly():
     assert limit_contour(m, "max_unloading_ratio") == [None] * 4
 
 
+def test_limit_contour_skips_failed_runs_and_numeric_levels_match():
+    x = np.array([100.0, 150.0, 200.0])
+    m = SafetyMap("train.speed_kmh", "event.peak_force_MN", x, np.array([10.0]), {},
+                  {"max_unloading_ratio": np.array([[0.5, np.nan, 1.5]])},
+                  limits={"max_unloading_ratio": 1.0})
+    assert limit_contour(m, "max_unloading_ratio") == [pytest.approx(150.0)]
+    s = Surrogate([Parameter("train.n_coaches", levels=(4, 8))], [], None)
+    X, ok = s.encode([{"train.n_coaches": 8.0}, {"train.n_coaches": 4}])
+    assert X.tolist() == [[0.0, 1.0], [1.0, 0.0]] and ok.all()
+    with pytest.raises(ValueError, match="knows only 4, 8"):
+        s.encode([{"train.n_coaches": 6}])
+
+
+def test_a_map_axis_must_be_an_input(fake):
+    sur, *_ = fake
+    with pytest.raises(ValueError, match="event.height_m: not an input"):
+        surrogate_map(sur, "train.speed_kmh=72:216:5", "event.height_m=5:15:5",
+                      {"event.type": "bulb", "event.peak_force_MN": 20.0})
+
+
 def test_surrogate_map_is_fast_and_complete(fake):
     sur, *_ = fake
     m = surrogate_map(sur, "train.speed_kmh=72:216:100", "event.peak_force_MN=5:40:100",

@@ -18,7 +18,8 @@ the surrogate never silently stands in for it.
 What the surrogate describes is the campaign it was trained on: for the bundled case-A
 model, a crossing at constant speed with the impact starting when the leading coach is
 above the struck pier (``event.trigger = "train_over_pier"``), 8 coaches. The wrapper
-refuses an environment whose train differs, and flags (``info["surrogate_applicable"]``)
+refuses an environment whose train, impact types or profiles differ, and flags
+(``info["surrogate_applicable"]`` False) an impact on another pier than the campaign's or
 an onset with the leading coach farther than one coach length from the struck pier.
 Its accuracy against the solver: ``docs/surrogates.md``.
 """
@@ -73,6 +74,14 @@ class SurrogateCost(gym.Wrapper):
         for name in ("max_derailment_coefficient", "max_unloading_ratio"):
             if name not in surrogate.output_names:
                 raise ValueError(f"SurrogateCost: the surrogate does not predict {name}")
+        levels = {p.key: set(p.levels) for p in surrogate.parameters if p.categorical}
+        for key, have in (("event.type", base.impact_types), ("contact.profile", base.profiles)):
+            unknown = set(have) - levels.get(key, set(have))
+            if unknown:
+                raise ValueError(f"SurrogateCost: the environment draws {key} "
+                                 f"{sorted(unknown)}, which the surrogate was not trained on "
+                                 f"({sorted(levels[key])})")
+        self._pier = tr.get("event_pier")
         self.surrogate = surrogate
         self.replace = bool(replace)
         self._limits = {"max_derailment_coefficient": base.derailment_limit,
@@ -106,8 +115,10 @@ class SurrogateCost(gym.Wrapper):
             p, inr = self.probability(3.6 * info["speed_m_s"], base.event)
             pier_x = base.scenario.bridge.pier_x_m[int(base.event["pier"]) - 1]
             lead = info["head_x_m"] - 0.5 * self._coach_length
+            same_pier = self._pier is None or int(base.event["pier"]) == int(self._pier)
             extra = {"surrogate_in_range": inr,
-                     "surrogate_applicable": bool(abs(lead - pier_x) <= self._coach_length)}
+                     "surrogate_applicable": bool(same_pier
+                                                  and abs(lead - pier_x) <= self._coach_length)}
         return obs, reward, terminated, truncated, self._annotate(info, p, extra)
 
     def _annotate(self, info: dict[str, Any], p: float, extra: dict | None) -> dict[str, Any]:

@@ -85,6 +85,17 @@ def _workspace(model: Model) -> WorkArrays:
     return wk
 
 
+def forget_tangents(model: Model) -> None:
+    """Drop the contact tangents a model's workspace kept from earlier runs (they are
+    reused while the speed stays in their 0.1 m/s bin), so that a run on a shared model
+    is bit for bit the run on a freshly built one, whatever ran before it."""
+    wk = _workspace(model)
+    wk.Kinv_key[:] = np.nan
+    wk.use_it[:] = False
+    for a in (wk.Kinv, wk.Kinv_it, wk.Kinv_prev):
+        a[:] = 0.0
+
+
 @lru_cache(maxsize=1)
 def _dummy_modal() -> ModalArrays:
     """Placeholder modal arrays for the compiled iteration of the full order (which
@@ -297,13 +308,15 @@ def _last_record(model: Model) -> Records:
 
 def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *,
              progress: bool = False, record_every: int = 1) -> TrainResult:
-    """Run ``n_steps`` steps at constant speed and record every ``record_every``-th.
+    """Run ``n_steps`` steps at constant speed and record every ``record_every``-th
+    (from a clean tangent cache: :func:`forget_tangents`).
 
     A derailment (a wheelset off its contact table) ends the run and is reported in
     ``TrainResult.derailment`` with what was computed up to it.
     """
     if n_steps < 1:
         raise ValueError(f"n_steps = {n_steps}: must be >= 1")
+    forget_tangents(model)
     every = max(int(record_every), 1)
     n_rows = (n_steps - 1) // every + 2
     ex = excitation.arrays(model)
