@@ -91,6 +91,17 @@ def seed_mean_scores(sur: Surrogate, store: CampaignStore) -> dict:
     return out
 
 
+def add_ceilings(log: dict, ev: dict, held: CampaignStore, hrep: CampaignStore) -> None:
+    """The R2 the true mean would reach against the held-out runs, 1 - s^2 / var(y), with
+    s the pooled seed std of the replicated held-out points (a random design, model-free;
+    the 8-point replicate set missed the flange-contact corner and reads low)."""
+    log["seed_scatter_heldout_replicated"] = seed_scatter(hrep)
+    for col, name, _, _ in OUTPUTS:
+        s = log["seed_scatter_heldout_replicated"]["std"][name]
+        ev["outputs"][name]["r2_ceiling_from_seed_scatter"] = float(
+            1.0 - s**2 / np.var(held.column(col)))
+
+
 def corner_scatter(sur: Surrogate, store: CampaignStore) -> dict:
     rows = store.table().to_pylist()
     p = {k: rows[0][f"in.{k}"] for k in sur.keys}
@@ -160,10 +171,7 @@ def main() -> int:
                                       "max Y/Q and max dQ/Q0", "cv": cv, "beta": best}
     sur = Surrogate.from_store(train, "ensemble", **{**ENSEMBLE, "beta": best})
     ev = evaluate(sur, held)
-    y_held = {name: held.column(col) for col, name, _, _ in OUTPUTS}
-    for name, d in ev["outputs"].items():
-        s = log["seed_scatter"]["std"][name]
-        d["r2_ceiling_from_seed_scatter"] = float(1.0 - s**2 / np.var(y_held[name]))
+    add_ceilings(log, ev, held, hrep)
     log["heldout"] = ev
     log["heldout_seed_means"] = seed_mean_scores(sur, hrep)
     log["corner"] = corner_scatter(sur, CampaignStore(root / "corner"))
