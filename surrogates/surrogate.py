@@ -300,12 +300,23 @@ def data_hash(X: np.ndarray, Y: np.ndarray) -> str:
 
 
 # ---------------------------------------------------------------------- held-out checks
+def scores(y: np.ndarray, mean: np.ndarray, std: np.ndarray, n_std: float = 2.0) -> dict:
+    """R2 and RMSE of the mean, the share within ``n_std`` std, the mean std and the mean
+    Gaussian negative log-likelihood (a proper score of mean and std together)."""
+    res = y - mean
+    ss = float(np.sum((y - y.mean()) ** 2))
+    return {"r2": 1.0 - float(np.sum(res**2)) / ss if ss > 0 else float("nan"),
+            "rmse": float(np.sqrt(np.mean(res**2))),
+            f"within_{n_std:g}_std": float(np.mean(np.abs(res) <= n_std * std)),
+            "mean_std": float(np.mean(std)),
+            "nll": float(np.mean(0.5 * np.log(2 * np.pi * std**2) + 0.5 * (res / std) ** 2))}
+
+
 def cross_validate(store, estimator: str = "ensemble", folds: int = 5, seed: int = 0,
                    outputs=None, **params) -> dict:
     """K-fold cross-validation on the training store alone (for choosing
-    hyper-parameters without touching a held-out campaign): per output, the R2, the
-    share within 2 std and the mean Gaussian negative log-likelihood (a proper score
-    of mean and std together) of the out-of-fold predictions."""
+    hyper-parameters without touching a held-out campaign): per output, the
+    :func:`scores` of the out-of-fold predictions."""
     sur, X, Y, _, _ = Surrogate._prepare(store, outputs)
     rng = np.random.default_rng(seed)
     fold = rng.permutation(X.shape[0]) % folds
@@ -314,12 +325,7 @@ def cross_validate(store, estimator: str = "ensemble", folds: int = 5, seed: int
         est = ESTIMATORS[estimator](**params).fit(X[fold != k], Y[fold != k])
         m, s = est.predict(X[fold == k], return_std=True)
         M[fold == k], S[fold == k] = m.reshape(-1, Y.shape[1]), s.reshape(-1, Y.shape[1])
-    out = {}
-    for j, o in enumerate(sur.outputs):
-        res, s = Y[:, j] - M[:, j], S[:, j]
-        out[o["name"]] = {"r2": 1.0 - float(np.sum(res**2) / np.sum((Y[:, j] - Y[:, j].mean())**2)),
-                          "within_2_std": float(np.mean(np.abs(res) <= 2 * s)),
-                          "nll": float(np.mean(0.5 * np.log(2 * np.pi * s**2) + 0.5 * (res / s)**2))}
+    out = {o["name"]: scores(Y[:, j], M[:, j], S[:, j]) for j, o in enumerate(sur.outputs)}
     return {"folds": folds, "n_runs": int(X.shape[0]), "estimator": estimator,
             "params": {k: (list(v) if isinstance(v, tuple) else v) for k, v in params.items()},
             "outputs": out}
@@ -328,8 +334,8 @@ def cross_validate(store, estimator: str = "ensemble", folds: int = 5, seed: int
 def evaluate(sur: Surrogate, store, n_std: float = 2.0) -> dict:
     """Accuracy on the runs of another store (held out: drawn by another seed).
 
-    Per output: R2 and RMSE of the mean, the share of runs within ``n_std`` predicted
-    std (calibration; a Gaussian gives 95.4 % at 2 std); for the safety outputs, the
+    Per output: the :func:`scores` (R2, RMSE, the share of runs within ``n_std``
+    predicted std, a Gaussian giving 95.4 % at 2 std, NLL); for the safety outputs, the
     share misclassified safe/unsafe at the scenario's limits by the predicted mean, and
     overall (unsafe when any safety index exceeds its limit).
     """
@@ -346,12 +352,7 @@ def evaluate(sur: Surrogate, store, n_std: float = 2.0) -> dict:
         y = np.array([r.get(o["column"]) for r in rows], float)
         m, s = pred[o["name"]]["mean"], pred[o["name"]]["std"]
         ok = np.isfinite(y)
-        res = y[ok] - m[ok]
-        ss = float(np.sum((y[ok] - y[ok].mean()) ** 2))
-        d = {"r2": 1.0 - float(np.sum(res**2)) / ss if ss > 0 else float("nan"),
-             "rmse": float(np.sqrt(np.mean(res**2))),
-             f"within_{n_std:g}_std": float(np.mean(np.abs(res) <= n_std * s[ok])),
-             "mean_std": float(np.mean(s[ok]))}
+        d = scores(y[ok], m[ok], s[ok], n_std)
         lim = o.get("limit")
         if lim is not None and o["name"] in SAFETY_OUTPUTS:
             yo, yp = y > lim, m > lim
