@@ -205,7 +205,7 @@ def cmd_surrogate_active(args) -> int:
 # ---------------------------------------------------------------------- map
 def cmd_map(args) -> int:
     from .bundled import resolve
-    from .maps import direct_map, plot_map, surrogate_map, write_map
+    from .maps import axis, direct_map, plot_map, surrogate_map, write_map
     from .surrogate import Surrogate
 
     path = resolve(args.model)
@@ -230,13 +230,12 @@ def cmd_map(args) -> int:
                                  "--scenario")
             print(f"ttb: warning: --scenario {scen!r} is not the surrogate's training scenario "
                   "(hash differs): the comparison is between two scenarios", file=sys.stderr)
+        (px, _), (py, _) = axis(args.x), axis(args.y)
         nx, ny = args.direct_n
-        kx, ky = args.x.split("=")[0], args.y.split("=")[0]
-        ax_x = ":".join(args.x.split("=")[1].split(":")[:2]) + f":{nx}"
-        ax_y = ":".join(args.y.split("=")[1].split(":")[:2]) + f":{ny}"
         store = args.direct_store or str(out / "direct-runs")
         fixed_all = {**sur.meta.get("fixed_inputs", {}), **fixed}
-        direct = direct_map(spec, f"{kx}={ax_x}", f"{ky}={ax_y}", fixed_all, store,
+        direct = direct_map(spec, f"{px.key}={px.low!r}:{px.high!r}:{nx}",
+                            f"{py.key}={py.low!r}:{py.high!r}:{ny}", fixed_all, store,
                             workers=args.workers, progress=not args.quiet)
         direct.fixed = fixed
         from .maps import compare

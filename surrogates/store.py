@@ -83,7 +83,7 @@ class CampaignStore:
             return old
         self.path.mkdir(parents=True, exist_ok=True)
         self.chunks.mkdir(exist_ok=True)
-        _atomic_write(self.meta_path, json.dumps(meta, indent=2, default=str).encode())
+        atomic_write(self.meta_path, json.dumps(meta, indent=2, default=str).encode())
         return meta
 
     def add_design(self, design: dict) -> None:
@@ -93,7 +93,7 @@ class CampaignStore:
         if design in meta.setdefault("designs", []):
             return
         meta["designs"].append(design)
-        _atomic_write(self.meta_path, json.dumps(meta, indent=2, default=str).encode())
+        atomic_write(self.meta_path, json.dumps(meta, indent=2, default=str).encode())
 
     # ------------------------------------------------------------------ rows
     def files(self) -> list[Path]:
@@ -158,7 +158,9 @@ def _now_ns() -> int:
     return time.time_ns()
 
 
-def _atomic_write(path: Path, data: bytes) -> None:
+def atomic_write(path: Path, data: bytes) -> None:
+    """Write ``data`` to a temporary name beside ``path`` and rename it over ``path``
+    (readers and a crash see the old file or the new one, never half of one)."""
     tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
     with open(tmp, "wb") as fh:
         fh.write(data)

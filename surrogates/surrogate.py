@@ -18,6 +18,7 @@ hyper-parameters, the training data's SHA-256 and size, package and solver versi
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 from datetime import datetime, timezone
 from pathlib import Path
@@ -29,7 +30,7 @@ from ttb_env.solver import SOLVER_VERSION
 
 from .models import ESTIMATORS
 from .space import SEED_KEY, Parameter
-from .store import INPUT_PREFIX, CampaignStore
+from .store import INPUT_PREFIX, CampaignStore, atomic_write
 
 #: the indices a surrogate predicts by default: (store column, run-JSON name, unit,
 #: exceedance entry giving the limit)
@@ -251,14 +252,12 @@ class Surrogate:
         path = Path(path)
         path.mkdir(parents=True, exist_ok=True)
         tensors, est_meta = self.estimator.state()
-        tmp = path / ".model.pt.tmp"
-        torch.save(tensors, tmp)
-        tmp.replace(path / "model.pt")
+        buf = io.BytesIO()
+        torch.save(tensors, buf)
+        atomic_write(path / "model.pt", buf.getvalue())
         meta = {**self.meta, "estimator_state": est_meta,
                 "inputs": [p.to_dict() for p in self.parameters], "outputs": self.outputs}
-        tmpj = path / ".metadata.json.tmp"
-        tmpj.write_text(json.dumps(meta, indent=2, default=str))
-        tmpj.replace(path / "metadata.json")
+        atomic_write(path / "metadata.json", json.dumps(meta, indent=2, default=str).encode())
         return path
 
     @classmethod
