@@ -44,7 +44,6 @@ from ttb_env.scenario import load
 from ttb_env.simulation import compile_train, excitation_for
 from ttb_env.solver import compiled as cc
 from ttb_env.solver import initial_state, simulate, step
-from ttb_env.solver.engine import _workspace
 
 BASE = ["event.type='barge'", "event.peak_force_MN=40"]
 REFINE = ["bridge.deck.element_length_m=0.3", "bridge.pier.element_length_m=0.5"]
@@ -118,7 +117,7 @@ def _machine_floor() -> dict:
 
 def _split(model, ex, st, n_half: int, floor: dict) -> dict:
     step(model, ex, st, n_half)
-    veh, mb, wk, exa, sa = model.veh, model.modal, _workspace(model), ex.arrays(model), st.arrays
+    veh, mb, wk, exa, sa = model.veh, model.modal, st.work, ex.arrays(model), st.arrays
     n_on = cc.modal_prepare(veh, mb, exa, sa, wk, 0, 0.0)[0]
     n_pts, n = 4 * n_on, mb.M.shape[0]
     cc.contact_forces(veh, wk.q1, wk.v1, wk.d_rail, wk.v_rail, wk.psi, st.V, wk, wk.F)

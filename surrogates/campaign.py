@@ -97,26 +97,26 @@ def point_hash(spec: dict, point: dict) -> str:
 
 
 # ---------------------------------------------------------------------- worker
-# one cache per thread: a model's workspace (scratch arrays, tangents) is not shared
-# between concurrent runs (a Dask worker may run several tasks in threads)
-_LOCAL = threading.local()
+# the coupled models a worker built, shared by its threads: a Model is read-only (the
+# scratch arrays and tangents belong to each run's State), so concurrent runs may use one
+_MODELS: OrderedDict = OrderedDict()
+_MODELS_LOCK = threading.Lock()
 _MODELS_KEPT = 4
 
 
 def _model_for(s: Scenario) -> tuple:
     from ttb_env.simulation import build_train_model, model_key
 
-    models = getattr(_LOCAL, "models", None)
-    if models is None:
-        models = _LOCAL.models = OrderedDict()
     key = model_key(s)
-    if key in models:
-        models.move_to_end(key)
-        return models[key]
+    with _MODELS_LOCK:
+        if key in _MODELS:
+            _MODELS.move_to_end(key)
+            return _MODELS[key]
     built = build_train_model(s)
-    models[key] = built
-    while len(models) > _MODELS_KEPT:
-        models.popitem(last=False)
+    with _MODELS_LOCK:
+        _MODELS[key] = built
+        while len(_MODELS) > _MODELS_KEPT:
+            _MODELS.popitem(last=False)
     return built
 
 

@@ -87,7 +87,8 @@ def test_a_step_that_does_not_converge_is_redone_in_halves_from_its_start():
     assert st.t == pytest.approx(ref.t, abs=1e-12) and st.head_x_m == pytest.approx(ref.head_x_m)
     np.testing.assert_allclose(st.q, ref.q, rtol=1e-12, atol=1e-15)
     np.testing.assert_allclose(st.bridge_u, ref.bridge_u, rtol=1e-12, atol=1e-18)
-    np.testing.assert_allclose(out.Q[0], step(m, NONE, ref, 0).Q[0], rtol=1e-12)
+    # the wheel loads the last part left in the reference's workspace
+    np.testing.assert_allclose(out.Q[0], ref.work.wheel[:, :, 0], rtol=1e-12)
     after = st.diagnostics
     assert after.halved_steps - before.halved_steps == 3
     assert after.unconverged_steps - before.unconverged_steps == 1
@@ -110,14 +111,13 @@ def test_start_from_rest_and_accelerate_rebuilds_the_tangent_when_creep_switches
     # a tangent cached below v_min and reused just above it made this run diverge at
     # t = 0.28 s. The tangent now belongs to a speed bin (0.01 m/s below 2 m/s, where
     # the creep stiffness goes with 1/V) and a creep regime: no halving at all
-    from ttb_env.solver.engine import _workspace
     _, _, m = _model(build_train("case-a-double-deck", 1), named_table("new"))
     st = initial_state(m, 0.0, -100.0)            # at rest on rigid, level approach track
     out = step(m, NONE, st, 1500, accel=1.0)
     assert st.V == pytest.approx(1.5, rel=1e-9)
     d = st.diagnostics
     assert d.unconverged_steps == 0 and d.halved_steps == 0
-    assert _workspace(m).Kinv_key[0, 1] == 1.0    # the standstill tangent was dropped
+    assert st.work.Kinv_key[0, 1] == 1.0    # the standstill tangent was dropped
     # the traction moves load to the rear (tests/test_engine.py checks how much); the
     # coach's weight stays where it is
     Q = out.Q[0].sum(axis=1)

@@ -126,9 +126,24 @@ def test_thermal_state_reaches_the_rails():
     obs, info = env.reset(seed=0, options={"pier_delta_T_degC": 30.0, "deck_delta_T_degC": 0.0,
                                            "deck_gradient_degC": 10.0})
     assert obs[-3] == pytest.approx(30.0 / 40.0) and obs[-1] == pytest.approx(10.0 / 20.0)
-    rails = u.model.thermal["values"]
-    # the piers grow by alpha h dT (38 m, 1e-5/degC: 11 mm at 30 degC) and lift the deck
-    assert 5e-3 < np.abs(rails[:, :, 1]).max() < 3e-2
+    model = u.model
+    terms = u.excitation.rail_terms
+    assert [t.scale for t in terms] == [30.0, 0.0, 10.0]      # piers, deck, gradient
+    # the piers' unit term: each pier grows by alpha h per degC (38 m, 1e-5/degC:
+    # 0.380 mm) and lifts the rails above it. The deck, continuous over abutments that
+    # do not rise, holds the outer piers back slightly (measured 0.378 and 0.381 mm):
+    # 1 % bounds that restraint, and a wrong alpha, height or sign fails it
+    piers = terms[0]
+    s = u.scenario
+    h = s.bridge.deck_z_m - s.bridge.pier_base_z_m
+    for side in range(2):
+        rise = np.interp(s.bridge.pier_x_m, piers.x_m, piers.values[:, side, 1])
+        np.testing.assert_allclose(rise, s.bridge.pier.alpha_T_1_degC * h, rtol=1e-2)
+    # another episode's temperatures change the excitation only, never the model
+    env.reset(seed=1, options={"pier_delta_T_degC": -10.0, "deck_delta_T_degC": 5.0,
+                               "deck_gradient_degC": 0.0})
+    assert u.model is model
+    assert [t.scale for t in u.excitation.rail_terms] == [-10.0, 5.0, 0.0]
 
 
 def test_bad_arguments_are_refused():

@@ -331,13 +331,16 @@ def impact_loads(cb: CompiledBridge):
                        cb.structure.static_residual(P))
 
 
-def thermal_rails(cb: CompiledBridge, event=None) -> dict:
+def thermal_rails(cb: CompiledBridge, event=None, scale: float = 1.0):
     """The rail deformation of the scenario's thermal event (or of ``event``) along the
-    bridge: ``x_m`` and ``values`` (n, 2 rails left/right, 2: lateral, vertical), m."""
+    bridge as an excitation term (:class:`~ttb_env.solver.excitation.RailTerm`: ``x_m``,
+    ``values`` (n, 2 rails left/right, 2: lateral, vertical) in m, times ``scale``)."""
+    from .solver.excitation import RailTerm
+
     prof = thermal_state(cb, event=event)["rail_profiles"]
     vals = np.stack([np.stack([prof.lateral_left_m, prof.vertical_left_m], -1),
                      np.stack([prof.lateral_right_m, prof.vertical_right_m], -1)], 1)
-    return {"x_m": np.asarray(prof.x_m, float), "values": vals}
+    return RailTerm(np.asarray(prof.x_m, float), vals, float(scale))
 
 
 def run_length_s(s: Scenario, train_length_m: float) -> float:
@@ -376,7 +379,6 @@ def build_train_model(s: Scenario, solver: str | None = None, progress: bool = F
     with stage(f"coupled model, {train.n_coaches} coaches", progress):
         model = build_model(train, table, cb.structure, cb.sensors, s.solver.dt_s,
                             rail_offsets=rail_offsets(s), impact=impact_loads(cb),
-                            thermal=thermal_rails(cb) if s.event.type == "thermal" else None,
                             mu=s.contact.friction, fastsim=s.contact.creep == "fastsim",
                             tol=s.solver.coupling_tol,
                             contact_damping=s.contact.normal_damping_Ns_m,
@@ -385,10 +387,13 @@ def build_train_model(s: Scenario, solver: str | None = None, progress: bool = F
     return cb, model
 
 
-def excitation_for(s: Scenario, model, progress: bool = False, start_x_m: float | None = None):
+def excitation_for(s: Scenario, model, progress: bool = False, start_x_m: float | None = None,
+                   bridge: CompiledBridge | None = None):
     """The scenario's excitation on ``model``: its irregularity sample (seeded by
     ``s.seed``, faded in from the train's start: ``start_x_m``, default
-    ``train.start_x_m``), its impact and thermal state."""
+    ``train.start_x_m``), its impact and, for a thermal event, the rail deformation of
+    its thermal state on ``bridge`` (the :class:`CompiledBridge` the model was built
+    from; one static solve)."""
     from .solver.excitation import Excitation, Impact
     from .track import TrackIrregularity
 
@@ -403,11 +408,17 @@ def excitation_for(s: Scenario, model, progress: bool = False, start_x_m: float 
         x = np.arange(x0, x0 + V * t_run + 50.0, 0.05)
         z = {c: np.zeros_like(x) for c in ("vertical", "alignment", "cross_level", "gauge")}
         irr = TrackIrregularity(x, z, {c: np.zeros_like(x) for c in z})
-    impact = None
+    impact, terms = None, ()
     e = s.event
     if e.type in ("barge", "bulb", "csv"):
         impact = Impact(impact_force(s), e.pier, e.trigger, e.start_time_s)
-    return Excitation(irr, impact, 1.0 if e.type == "thermal" else 0.0)
+    if e.type == "thermal":
+        if bridge is None:
+            raise ValueError("excitation_for: a thermal event needs bridge= (the "
+                             "CompiledBridge the model was built from) for its rail deformation")
+        with stage("thermal rail deformation", progress):
+            terms = (thermal_rails(bridge),)
+    return Excitation(irr, impact, terms)
 
 
 class TrainSetup(NamedTuple):
@@ -420,6 +431,11 @@ class TrainSetup(NamedTuple):
     n_steps: int              # steps of the scenario's run length
 
 
+# the thermal event's fields: they set the rail deformation, an excitation term
+THERMAL_FIELDS = ("delta_T_degC", "members", "thermal_model", "pier_rule_lead_m", "gradient",
+                  "plate_thickness_m", "tower_face_delta_T_degC", "gradient_delta_T_degC",
+                  "T0_degC", "a_1_m")
+
 # scenario fields that build_train_model does not read: they reach a run through
 # excitation_for, the initial state or the post-processing only, so runs differing in
 # them alone can share one Model (campaigns, Gymnasium resets)
@@ -430,7 +446,7 @@ EXCITATION_FIELDS = {
               "gauge_std_mm", "wavelength_min_m", "wavelength_max_m", "taper_m", "synthesis",
               "components"),
     "event": ("peak_force_MN", "start_time_s", "trigger", "sample_rate_hz", "barge", "bulb",
-              "csv"),
+              "csv", *THERMAL_FIELDS),
     "solver": ("duration_s",),
 }
 
@@ -438,7 +454,8 @@ EXCITATION_FIELDS = {
 def model_key(s: Scenario, solver: str | None = None) -> str:
     """A SHA-256 of every scenario value the coupled :class:`Model` depends on (all but
     :data:`EXCITATION_FIELDS`; a vessel impact counts by its pier, height and direction,
-    not by its shape): two scenarios with the same key build identical models."""
+    not by its shape; a thermal event not at all): two scenarios with the same key build
+    identical models."""
     import hashlib
     import json
 
@@ -449,6 +466,8 @@ def model_key(s: Scenario, solver: str | None = None) -> str:
             node.pop(n, None)
     if s.event.type in ("barge", "bulb", "csv"):
         d["event"]["type"] = "impact"
+    elif s.event.type == "thermal":
+        d["event"]["type"] = "none"       # its rail deformation is an excitation term
     d["solver"]["kind"] = solver or s.solver.kind
     text = json.dumps(d, sort_keys=True, default=str)
     return hashlib.sha256(text.encode()).hexdigest()
@@ -463,7 +482,7 @@ def compile_train(s: Scenario, solver: str | None = None, progress: bool = False
     from .solver.state import initial_state
 
     cb, model = built if built is not None else build_train_model(s, solver, progress)
-    ex = excitation_for(s, model, progress)
+    ex = excitation_for(s, model, progress, bridge=cb)
     n_steps = int(math.ceil(run_length_s(s, model.train.length) / s.solver.dt_s - 1e-9))
     return TrainSetup(cb, model, ex, initial_state(model, s.train.speed_m_s, s.train.start_x_m),
                       n_steps)

@@ -104,7 +104,6 @@ class ThermalSpeedControlEnv(SpeedControlEnv):
             "gradient": replace(e, type="thermal", members="deck", delta_T_degC=0.0,
                                 gradient="linear", gradient_delta_T_degC=1.0)}
         self._unit = {k: thermal_rails(self.cb, ev) for k, ev in unit.items()}
-        self._base_models = dict(self._models)
 
     def _scenario_for(self, s, coaches, approach_m):
         s = super()._scenario_for(s, coaches, approach_m)
@@ -123,14 +122,16 @@ class ThermalSpeedControlEnv(SpeedControlEnv):
                 "seed": int(rng.integers(2**31 - 1))}
 
     def _excitation(self, event: dict):
+        # one model for every episode: the unit rail deformations scaled by this
+        # episode's temperatures are excitation terms
         u = self._unit
-        values = (event["pier_delta_T_degC"] * u["piers"]["values"]
-                  + event["deck_delta_T_degC"] * u["deck"]["values"]
-                  + event["deck_gradient_degC"] * u["gradient"]["values"])
-        self.model = self._base_models[event["profile"]].with_thermal(
-            {"x_m": u["piers"]["x_m"], "values": values})
-        s = replace(self.scenario, seed=int(event["seed"]))
-        return excitation_for(s, self.model, start_x_m=-self.approach_m)
+        terms = tuple(replace(u[k], scale=float(event[key])) for k, key in
+                      (("piers", "pier_delta_T_degC"), ("deck", "deck_delta_T_degC"),
+                       ("gradient", "deck_gradient_degC")))
+        s = replace(self.scenario, seed=int(event["seed"]),
+                    event=replace(self.scenario.event, type="none"))
+        return replace(excitation_for(s, self.model, start_x_m=-self.approach_m),
+                       rail_terms=terms)
 
     def _check_event(self, event: dict) -> None:
         for key in ("pier_delta_T_degC", "deck_delta_T_degC", "deck_gradient_degC"):

@@ -8,7 +8,7 @@ coupled train-bridge engine (:class:`Model`, :class:`Excitation`, :class:`State`
 SOLVER_VERSION = "2026.12.1"
 
 from .engine import Records, simulate, step
-from .excitation import Excitation, Impact
+from .excitation import Excitation, Impact, RailTerm
 from .model import ImpactLoads, Model, build_model
 from .newmark import DivergenceError, Newmark, NewmarkState, WheelsetOffTable
 from .result import TrainResult
@@ -16,6 +16,6 @@ from .state import Diagnostics, State, initial_state
 from .structure import FullOrderStructure, StructureOperator
 
 __all__ = ["SOLVER_VERSION", "Diagnostics", "DivergenceError", "Excitation", "FullOrderStructure", "Impact",
-           "ImpactLoads", "Model", "Newmark", "NewmarkState", "Records", "State",
+           "ImpactLoads", "Model", "Newmark", "NewmarkState", "RailTerm", "Records", "State",
            "StructureOperator", "TrainResult", "WheelsetOffTable", "build_model",
            "initial_state", "simulate", "step"]

@@ -43,57 +43,12 @@ import numpy as np
 
 from ..progress import steps as progress_steps
 from . import compiled as cc
-from .compiled import ModalArrays, WorkArrays
+from .compiled import ModalArrays
 from .excitation import Excitation
 from .model import MAX_HALVINGS, Model
 from .newmark import DivergenceError, NewmarkState, WheelsetOffTable
 from .result import TrainResult
 from .state import State
-
-
-# ------------------------------------------------------------------ workspace
-def _workspace(model: Model) -> WorkArrays:
-    """Scratch arrays and the tangent cache of a model (one per process)."""
-    wk = model._lazy.get("work")
-    if wk is None:
-        veh = model.veh
-        n_c, nd = veh.M.shape[:2]
-        mz = veh.S.shape[3]
-        n_ws = veh.ws_coach.size
-        n_b = model.structure.n if model.modal is not None else 1
-        n_p = 4 * n_ws
-        n_pg = n_p if model.modal is None else 1
-        n_lev = veh.dts.size
-        z = np.zeros
-        wk = WorkArrays(
-            x=z(n_ws), base_d=z((n_ws, 2, 2)), base_v=z((n_ws, 2, 2)), psi=z(n_ws),
-            on=z(n_ws, np.int64), elem=z(n_ws, np.int64), sloc=z(n_ws),
-            B=z((n_p, n_b)), Bx=z((n_p, n_b)), Bu0=z(n_p), Bxu0=z(n_p), Bvc=z(n_p), Bu=z(n_p),
-            Bxu=z(n_p), G=z(n_pg * n_pg), Gx=z(n_pg * n_pg), resid=z(n_p), fvec=z(n_p),
-            hist=z(n_b), x_m=z(n_b), x_c=z(n_b), u_free=z(n_b), du=z(n_b), g=z(n_b), vconst=z(n_b),
-            q1=z((n_c, nd)), v1=z((n_c, nd)), a1=z((n_c, nd)), a_h=z((n_c, nd)),
-            v_h=z((n_c, nd)), b=z((n_c, nd)), F=z((n_c, nd)), z=z((n_c, mz)), za=z((n_c, mz)),
-            fz=z((n_c, mz)), gz=z((n_c, mz)), dz=z((n_c, mz)), qw=z((n_ws, 5)), vw=z((n_ws, 5)), gen=z((n_ws, 5)),
-            d=z((n_ws, 2, 2)), dv=z((n_ws, 2, 2)), d_rail=z((n_ws, 2, 2)),
-            v_rail=z((n_ws, 2, 2)), wheel=z((n_ws, 2, 4)), rl=z((n_ws, 2, 2)),
-            rail_force=z((n_ws, 2, 2)), contact=z((n_ws, 2, 2)),
-            status=z(n_ws, np.int64), Kinv=z((n_lev, n_c, mz, mz)),
-            Kinv_key=np.full((n_lev, 2), np.nan), Kinv_it=z((n_lev, n_c, mz, mz)),
-            use_it=np.zeros((n_lev, n_c), bool),
-            Kinv_prev=z((n_c, mz, mz)), out_int=z(3, np.int64), out_f=z(2))
-        model._lazy["work"] = wk
-    return wk
-
-
-def forget_tangents(model: Model) -> None:
-    """Drop the contact tangents a model's workspace kept from earlier runs (they are
-    reused while the speed stays in their 0.1 m/s bin), so that a run on a shared model
-    is bit for bit the run on a freshly built one, whatever ran before it."""
-    wk = _workspace(model)
-    wk.Kinv_key[:] = np.nan
-    wk.use_it[:] = False
-    for a in (wk.Kinv, wk.Kinv_it, wk.Kinv_prev):
-        a[:] = 0.0
 
 
 @lru_cache(maxsize=1)
@@ -135,7 +90,7 @@ class Records:
 
 # --------------------------------------------------------------- one step
 def _raise(model: Model, state: State, status: int, level: int) -> None:
-    wk = _workspace(model)
+    wk = state.work
     t1 = state.t + model.veh.dts[level]
     note = f"now {model.dt:g} s" + ("" if level == 0 else f"; it failed at {model.veh.dts[level]:g} s")
     if status == cc.OFF_TABLE:
@@ -156,7 +111,7 @@ def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverge
                sens_d: np.ndarray, sens_a: np.ndarray) -> int:
     """One full-order step: the structure's point compliance from sparse solves, then
     the compiled iteration; committed as :func:`compiled.modal_step` commits."""
-    veh, wk, sa = model.veh, _workspace(model), st.arrays
+    veh, wk, sa = model.veh, st.work, st.arrays
     dt = float(veh.dts[level])
     scal0 = sa.scal.copy()
     V1, Vm, t1, s1 = cc.advance_train(sa.scal, accel, dt, veh.ws_offsets, wk.x)
@@ -223,7 +178,7 @@ def _one(model: Model, ex, st: State, level: int, accel: float, sens_d, sens_a) 
     non-converged step is committed)."""
     last = level == MAX_HALVINGS
     if model.modal is not None:
-        return cc.modal_step(model.veh, model.modal, ex, st.arrays, _workspace(model), level,
+        return cc.modal_step(model.veh, model.modal, ex, st.arrays, st.work, level,
                              float(accel), last, sens_d, sens_a)
     return _full_step(model, ex, st, level, accel, last, sens_d, sens_a)
 
@@ -234,7 +189,7 @@ def _advance(model: Model, ex, st: State, level: int, accel: float, sens_d, sens
     (raises where a divergence or derailment persists at the finest level). ``failed``:
     the status of an attempt at this level already made (by the compiled stretch)."""
     status = failed if failed != cc.OK else _one(model, ex, st, level, accel, sens_d, sens_a)
-    if status != cc.OK and level == 0 and _workspace(model).out_int[2]:
+    if status != cc.OK and level == 0 and st.work.out_int[2]:
         # a tangent kept from an earlier step may no longer fit (a wheel that has left
         # its flange): the step is tried again from the equilibrium tangents before it
         # is halved
@@ -268,7 +223,9 @@ def step(model: Model, excitation: Excitation, state: State, n: int = 1, accel: 
     if n < 0:
         raise ValueError(f"n = {n}: must be >= 0 steps")
     if records is None:
-        records, record_every = _last_record(model), max(n, 1)
+        if state.last is None:
+            state.last = Records.empty(model, 1)
+        records, record_every = state.last, max(n, 1)
     _steps(model, excitation.arrays(model), state, 0, n, n - 1, records,
            max(int(record_every), 1), accel)
     return records
@@ -279,7 +236,7 @@ def _steps(model: Model, ex, state: State, i0: int, i1: int, last: int, rec: Rec
     """Steps ``i0 .. i1-1`` of a call whose last step is ``last``."""
     ns3 = 3 * len(model.sensors.names)
     sens_d, sens_a = np.zeros(ns3), np.zeros(ns3)
-    wk = _workspace(model)
+    wk = state.work
     i = i0
     while i < i1:
         if model.modal is not None:
@@ -299,24 +256,17 @@ def _steps(model: Model, ex, state: State, i0: int, i1: int, last: int, rec: Rec
         i += 1
 
 
-def _last_record(model: Model) -> Records:
-    rec = model._lazy.get("last")
-    if rec is None:
-        rec = model._lazy["last"] = Records.empty(model, 1)
-    return rec
-
-
 def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *,
              progress: bool = False, record_every: int = 1) -> TrainResult:
     """Run ``n_steps`` steps at constant speed and record every ``record_every``-th
-    (from a clean tangent cache: :func:`forget_tangents`).
+    (the tangents cached in ``state`` carry on: a fresh :func:`initial_state` starts
+    from none, so a run depends only on the model, excitation and start).
 
     A derailment (a wheelset off its contact table) ends the run and is reported in
     ``TrainResult.derailment`` with what was computed up to it.
     """
     if n_steps < 1:
         raise ValueError(f"n_steps = {n_steps}: must be >= 1")
-    forget_tangents(model)
     every = max(int(record_every), 1)
     n_rows = (n_steps - 1) // every + 2
     ex = excitation.arrays(model)

@@ -1,9 +1,11 @@
 """What varies from one coupled run to the next, on a fixed :class:`~ttb_env.solver.model.Model`.
 
 An :class:`Excitation` is the track irregularity sample (with the run's fade-in), the
-vessel impact (record, pier, onset by time or by the train's position) and the scale of
-the model's thermal rail deformation; they combine freely. Building one costs the
-irregularity synthesis only (FFT: milliseconds per seed), never a model rebuild.
+vessel impact (record, pier, onset by time or by the train's position) and rail offset
+terms (a profile along the line times a scale: the rail deformation of a thermal state,
+or unit profiles of several temperature fields, each scaled by its temperature); they
+combine freely. Building one costs the irregularity synthesis (FFT: milliseconds per
+seed) and the sum of the terms, never a model rebuild.
 """
 from __future__ import annotations
 
@@ -48,6 +50,38 @@ class Impact:
             raise ValueError(f"impact pier = {self.pier}: must be >= 1")
 
 
+@dataclass(frozen=True, eq=False)
+class RailTerm:
+    """A rail offset profile along the line, times ``scale``.
+
+    Attributes
+    ----------
+    x_m : (n,) array, m
+        Increasing positions along the line (the offsets are zero outside them).
+    values : (n, 2, 2) array, m per unit of ``scale``
+        Offsets of the left and right rail (axis 1), lateral and vertical (axis 2).
+    scale : float
+        Its multiple in this run (a temperature for a unit profile per degC, 1 for a
+        deformation already at size).
+    """
+
+    x_m: np.ndarray
+    values: np.ndarray
+    scale: float = 1.0
+
+    def __post_init__(self):
+        x, v = np.asarray(self.x_m, float), np.asarray(self.values, float)
+        if x.ndim != 1 or x.size < 2 or not np.all(np.diff(x) > 0):
+            raise ValueError("rail term x_m: must be at least two increasing positions (m)")
+        if v.shape != (x.size, 2, 2):
+            raise ValueError(f"rail term values: shape {v.shape}, expected ({x.size}, 2, 2) "
+                             "(position, rail left/right, lateral/vertical)")
+        if not (np.isfinite(v).all() and np.isfinite(self.scale)):
+            raise ValueError("rail term: values and scale must be finite")
+        object.__setattr__(self, "x_m", x)
+        object.__setattr__(self, "values", v)
+
+
 @dataclass(frozen=True)
 class Excitation:
     """Irregularity, impact and thermal state of one run.
@@ -57,14 +91,13 @@ class Excitation:
     irregularity : TrackIrregularity or None
         Rail irregularity along the line (already faded in from the run's start).
     impact : Impact or None
-    thermal_scale : float
-        Multiple of the model's thermal rail deformation (1: the scenario's event; 0:
-        none).
+    rail_terms : tuple of RailTerm
+        Rail offsets added to the irregularity (a thermal state's rail deformation).
     """
 
     irregularity: TrackIrregularity | None = None
     impact: Impact | None = None
-    thermal_scale: float = 0.0
+    rail_terms: tuple = ()
     _arrays: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
     def arrays(self, model) -> ExcitationArrays:
@@ -86,15 +119,15 @@ class Excitation:
         self.__dict__.update(state)
 
 
-def _rails(irr: TrackIrregularity | None, thermal: dict | None, scale: float):
+def _rails(irr: TrackIrregularity | None, terms: tuple):
     """(x0, dx, values, slopes): both rails' lateral and vertical offsets on one uniform
-    grid, the thermal deformation (times ``scale``) added on the bridge."""
-    if irr is None and (thermal is None or scale == 0.0):
+    grid, the rail terms added to the irregularity."""
+    terms = tuple(t for t in terms if t.scale != 0.0)
+    if irr is None and not terms:
         return 0.0, 1.0, np.zeros((0, 2, 2)), np.zeros((0, 2, 2))
-    if irr is None:          # a uniform grid over the thermal profile (which need not be)
-        xt = thermal["x_m"]
+    if irr is None:          # a uniform grid over the terms' profiles (which need not be)
         dx = 0.05
-        x = np.arange(xt[0], xt[-1] + 0.5 * dx, dx)
+        x = np.arange(min(t.x_m[0] for t in terms), max(t.x_m[-1] for t in terms) + 0.5 * dx, dx)
         vals = np.zeros((x.size, 2, 2))
         slopes = np.zeros((x.size, 2, 2))
     else:
@@ -105,18 +138,17 @@ def _rails(irr: TrackIrregularity | None, thermal: dict | None, scale: float):
                          np.stack([r["y_right"], r["z_right"]], -1)], 1)
         slopes = np.stack([np.stack([r["dy_left"], r["dz_left"]], -1),
                            np.stack([r["dy_right"], r["dz_right"]], -1)], 1)
-    if thermal is not None and scale != 0.0:
+    for t in terms:
         for s in range(2):
             for c in range(2):
-                extra = scale * np.interp(x, thermal["x_m"], thermal["values"][:, s, c],
-                                          left=0.0, right=0.0)
+                extra = t.scale * np.interp(x, t.x_m, t.values[:, s, c], left=0.0, right=0.0)
                 vals[:, s, c] = vals[:, s, c] + extra
                 slopes[:, s, c] = slopes[:, s, c] + np.gradient(extra, x)
     return float(x[0]), dx, np.ascontiguousarray(vals), np.ascontiguousarray(slopes)
 
 
 def _compile(ex: Excitation, model) -> ExcitationArrays:
-    x0, dx, vals, slopes = _rails(ex.irregularity, model.thermal, ex.thermal_scale)
+    x0, dx, vals, slopes = _rails(ex.irregularity, ex.rail_terms)
     imp = ex.impact
     if imp is None:
         return ExcitationArrays(vals, slopes, x0, dx, np.zeros(0), np.zeros(0), 0, 0, 0.0, 0.0)

@@ -4,7 +4,7 @@
 the unit impact loads of every pier and the arrays the compiled step reads
 (:class:`~ttb_env.solver.compiled.VehicleArrays`, and for the modal operator
 :class:`~ttb_env.solver.compiled.ModalArrays`). What varies from run to run (the
-irregularity sample, the impact, the thermal scale) is the
+irregularity sample, the impact, the rail deformation of a thermal state) is the
 :class:`~ttb_env.solver.excitation.Excitation`; what evolves is the
 :class:`~ttb_env.solver.state.State`.
 
@@ -65,10 +65,11 @@ class Model:
         The modal bridge as the compiled step reads it; ``None`` for the full order.
     impact : ImpactLoads or None
         Unit impact loads of every pier.
-    thermal : dict or None
-        Rail deformation of the scenario's thermal event on a grid along the bridge
-        (``x_m`` and ``(n, 2 rails, 2: lateral, vertical)`` values and slopes); the
-        excitation scales it.
+
+    Nothing of a run lives here: the scratch arrays and the tangent cache are the
+    State's, the rail deformation of a thermal state is an Excitation term. The only
+    thing built lazily is the full order's factorised Newmark matrix per step level
+    (:meth:`bridge_integrator`), a function of the model alone.
     """
 
     train: Train
@@ -83,7 +84,6 @@ class Model:
     sampler: DeckSampler
     sensor_obs: object
     impact: ImpactLoads | None = None
-    thermal: dict | None = None
     bridge_length_m: float = 0.0
     _lazy: dict = field(default_factory=dict, init=False, repr=False, compare=False)
 
@@ -118,21 +118,13 @@ class Model:
 
     def with_solver(self, **changes) -> "Model":
         """The same model with other solver settings (``tol``, ``max_iter``,
-        ``fastsim``, ``mu``, ``contact_damping``); its caches start empty."""
+        ``fastsim``, ``mu``, ``contact_damping``, ``keep_tangents``)."""
         allowed = {"tol", "max_iter", "fastsim", "mu", "contact_damping", "keep_tangents"}
         bad = set(changes) - allowed
         if bad:
             raise ValueError(f"with_solver: {sorted(bad)[0]!r} is not a solver setting; "
                              f"allowed: {', '.join(sorted(allowed))}")
         return replace(self, veh=_with_equilibrium(self.veh._replace(**changes)))
-
-    def with_thermal(self, thermal: dict | None) -> "Model":
-        """The same model with another thermal rail deformation (``x_m``, ``values``;
-        the excitation scales it). It shares this model's caches (workspace, full-order
-        factorisations), which do not depend on it: step one of the two at a time."""
-        new = replace(self, thermal=thermal)
-        object.__setattr__(new, "_lazy", self._lazy)
-        return new
 
     def bridge_integrator(self, level: int):
         """The full-order bridge's :class:`~ttb_env.solver.newmark.Newmark` (average
@@ -255,7 +247,7 @@ def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sen
 
 def build_model(train: Train, table: ContactTable, structure: StructureOperator,
                 sensors: SensorSet, dt: float, *, rail_offsets: np.ndarray,
-                impact: ImpactLoads | None = None, thermal: dict | None = None,
+                impact: ImpactLoads | None = None,
                 mu: float = 0.3, fastsim: bool = False, tol: float = 1e-4,
                 gamma: float = 0.6, contact_damping: float = 0.0,
                 rail_support: RailSupport | None = None, max_iter: int = 30,
@@ -334,5 +326,51 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
              if structure.kind == "reduced" else None)
     return Model(train=train, table=table, structure=structure, sensors=sensors,
                  support=rail_support, rail_offsets=offs, dt=float(dt), veh=veh, modal=modal,
-                 sampler=sampler, sensor_obs=obs, impact=impact, thermal=thermal,
+                 sampler=sampler, sensor_obs=obs, impact=impact,
                  bridge_length_m=float(bridge_length_m))
+
+
+def _digest(h, obj) -> None:
+    """Feed ``obj`` (arrays, sparse matrices, named tuples, dataclasses, scalars) into
+    the hash ``h``."""
+    import dataclasses
+
+    if obj is None or isinstance(obj, (bool, int, float, str)):
+        h.update(repr(obj).encode())
+    elif isinstance(obj, np.ndarray):
+        a = np.ascontiguousarray(obj)
+        h.update(f"{a.dtype.str}{a.shape}".encode())
+        h.update(a.tobytes())
+    elif sp.issparse(obj):
+        c = sp.csr_matrix(obj)
+        c.sort_indices()
+        for part in (c.shape, c.data, c.indices, c.indptr):
+            _digest(h, np.asarray(part))
+    elif isinstance(obj, tuple):                    # named tuples included
+        for item in obj:
+            _digest(h, item)
+    elif dataclasses.is_dataclass(obj):
+        for f in dataclasses.fields(obj):
+            _digest(h, getattr(obj, f.name))
+    else:
+        raise TypeError(f"fingerprint: cannot hash a {type(obj).__name__}")
+
+
+def fingerprint(model: Model) -> str:
+    """SHA-256 of everything a run on ``model`` reads: the compiled vehicle and modal
+    arrays, the contact table, the structure's matrices, the deck sampler, the sensors'
+    observation, the unit impact loads, the rail offsets and the time step. Two models
+    with the same fingerprint step identically."""
+    import hashlib
+
+    h = hashlib.sha256()
+    op = model.structure
+    basis = getattr(op, "basis", None)
+    smp = model.sampler
+    for part in (model.veh, model.modal, model.table, op.M, op.C, op.K,
+                 None if basis is None else basis.shapes, smp.x0, smp.L, smp.idx, smp.mask, smp._U,
+                 smp._Th,
+                 model.sensor_obs, model.impact, model.rail_offsets, model.dt,
+                 model.bridge_length_m):
+        _digest(h, part)
+    return h.hexdigest()

@@ -8,6 +8,13 @@ keeps from step to step are part of it too, so a restored state steps exactly as
 original did. The step's counters (iterations, halvings, unconverged steps,
 re-linearisations) travel with it in two small arrays and are read through
 :class:`Diagnostics`.
+
+Its :class:`~ttb_env.solver.compiled.WorkArrays` (``State.work``) are the step's
+scratch arrays and the cache of the equilibrium contact tangents per speed bin: they
+belong to the state, not to the :class:`~ttb_env.solver.model.Model`, so one model
+serves any number of states (threads, branches) and a run depends only on its model,
+excitation and start. A copy copies them too, so a branch steps bit for bit as the
+original would have.
 """
 from __future__ import annotations
 
@@ -17,7 +24,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import compiled as cc
-from .compiled import StateArrays
+from .compiled import StateArrays, WorkArrays
 
 
 @dataclass(frozen=True)
@@ -44,12 +51,16 @@ class State:
     ----------
     arrays : StateArrays
         The arrays the compiled step updates in place.
+    work : WorkArrays
+        The step's scratch arrays and the equilibrium-tangent cache.
     """
 
-    __slots__ = ("arrays",)
+    __slots__ = ("arrays", "work", "last")
 
-    def __init__(self, arrays: StateArrays):
+    def __init__(self, arrays: StateArrays, work: WorkArrays):
         self.arrays = arrays
+        self.work = work
+        self.last = None          # the one-row Records of step() without records
 
     # scalar views
     @property
@@ -101,13 +112,43 @@ class State:
                            int(c[cc.HALVED]), float(f[cc.MAX_RESIDUAL]))
 
     def copy(self) -> "State":
-        """An independent copy (no array is shared)."""
-        return State(StateArrays(*(a.copy() for a in self.arrays)))
+        """An independent copy (no array is shared, the tangent cache included)."""
+        return State(StateArrays(*(a.copy() for a in self.arrays)),
+                     WorkArrays(*(a.copy() for a in self.work)))
 
     def restore(self, other: "State") -> None:
         """Overwrite this state with ``other`` (in place, arrays keep their identity)."""
-        for mine, theirs in zip(self.arrays, other.arrays):
+        for mine, theirs in zip((*self.arrays, *self.work), (*other.arrays, *other.work)):
             mine[...] = theirs
+
+
+def new_workspace(model) -> WorkArrays:
+    """Scratch arrays and an empty equilibrium-tangent cache for a state of ``model``."""
+    veh = model.veh
+    n_c, nd = veh.M.shape[:2]
+    mz = veh.S.shape[3]
+    n_ws = veh.ws_coach.size
+    n_b = model.structure.n if model.modal is not None else 1
+    n_p = 4 * n_ws
+    n_pg = n_p if model.modal is None else 1
+    n_lev = veh.dts.size
+    z = np.zeros
+    return WorkArrays(
+        x=z(n_ws), base_d=z((n_ws, 2, 2)), base_v=z((n_ws, 2, 2)), psi=z(n_ws),
+        on=z(n_ws, np.int64), elem=z(n_ws, np.int64), sloc=z(n_ws),
+        B=z((n_p, n_b)), Bx=z((n_p, n_b)), Bu0=z(n_p), Bxu0=z(n_p), Bvc=z(n_p), Bu=z(n_p),
+        Bxu=z(n_p), G=z(n_pg * n_pg), Gx=z(n_pg * n_pg), resid=z(n_p), fvec=z(n_p),
+        hist=z(n_b), x_m=z(n_b), x_c=z(n_b), u_free=z(n_b), du=z(n_b), g=z(n_b), vconst=z(n_b),
+        q1=z((n_c, nd)), v1=z((n_c, nd)), a1=z((n_c, nd)), a_h=z((n_c, nd)),
+        v_h=z((n_c, nd)), b=z((n_c, nd)), F=z((n_c, nd)), z=z((n_c, mz)), za=z((n_c, mz)),
+        fz=z((n_c, mz)), gz=z((n_c, mz)), dz=z((n_c, mz)), qw=z((n_ws, 5)), vw=z((n_ws, 5)),
+        gen=z((n_ws, 5)), d=z((n_ws, 2, 2)), dv=z((n_ws, 2, 2)), d_rail=z((n_ws, 2, 2)),
+        v_rail=z((n_ws, 2, 2)), wheel=z((n_ws, 2, 4)), rl=z((n_ws, 2, 2)),
+        rail_force=z((n_ws, 2, 2)), contact=z((n_ws, 2, 2)),
+        status=z(n_ws, np.int64), Kinv=z((n_lev, n_c, mz, mz)),
+        Kinv_key=np.full((n_lev, 2), np.nan), Kinv_it=z((n_lev, n_c, mz, mz)),
+        use_it=np.zeros((n_lev, n_c), bool),
+        Kinv_prev=z((n_c, mz, mz)), out_int=z(3, np.int64), out_f=z(2))
 
 
 def initial_state(model, speed_m_s: float, start_x_m: float) -> State:
@@ -129,5 +170,6 @@ def initial_state(model, speed_m_s: float, start_x_m: float) -> State:
         ub=np.zeros(n_b), vb=np.zeros(n_b), ab=np.zeros(n_b),
         rail_force=rl, contact_force=rl.copy(),
         long_force=np.zeros((veh.ws_coach.size, 2)), kept=np.zeros(n_c, bool),
-        Kinv_kept=np.zeros((n_c, veh.S.shape[3], veh.S.shape[3])), count=np.zeros(6, np.int64), stat=np.zeros(1))
-    return State(arrays)
+        Kinv_kept=np.zeros((n_c, veh.S.shape[3], veh.S.shape[3])), count=np.zeros(6, np.int64),
+        stat=np.zeros(1))
+    return State(arrays, new_workspace(model))
