@@ -42,6 +42,7 @@ from threadpoolctl import threadpool_limits
 
 from ttb_env.scenario import load
 from ttb_env.simulation import compile_train, excitation_for
+from rom.step import modal_prepare
 from ttb_env.solver import compiled as cc
 from ttb_env.solver import initial_state, simulate, step
 
@@ -59,7 +60,7 @@ def _loop_prepare(k, veh, mb, ex, st, wk):
     s0 = st.scal.copy()
     for _ in range(k):
         st.scal[:] = s0
-        cc.modal_prepare(veh, mb, ex, st, wk, 0, 0.0)
+        modal_prepare(veh, mb, ex, st, wk, 0, 0.0)
     st.scal[:] = s0
 
 
@@ -117,8 +118,8 @@ def _machine_floor() -> dict:
 
 def _split(model, ex, st, n_half: int, floor: dict) -> dict:
     step(model, ex, st, n_half)
-    veh, mb, wk, exa, sa = model.veh, model.modal, st.work, ex.arrays(model), st.arrays
-    n_on = cc.modal_prepare(veh, mb, exa, sa, wk, 0, 0.0)[0]
+    veh, mb, wk, exa, sa = model.veh, model.bridge.arrays, st.work, ex.arrays(model), st.arrays
+    n_on = modal_prepare(veh, mb, exa, sa, wk, 0, 0.0)[0]
     n_pts, n = 4 * n_on, mb.M.shape[0]
     cc.contact_forces(veh, wk.q1, wk.v1, wk.d_rail, wk.v_rail, wk.psi, st.V, wk, wk.F)
     prep = _median_us(_loop_prepare, veh, mb, exa, sa, wk)

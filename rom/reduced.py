@@ -87,6 +87,13 @@ class ReducedStructure:
         k, c, _ = coef.shape
         return np.einsum("kcj,kjm->kcm", coef, self._phi[idx]).reshape(k * c, self.n)
 
+    def stepper(self, sampler, rail_offsets: np.ndarray, sensors, obs, impact,
+                dts: np.ndarray):
+        """This structure's side of a coupled step (:class:`rom.step.ModalStep`: the
+        mode shapes at the rails, compiled stretches of steps)."""
+        from .step import ModalStep
+        return ModalStep(self, sampler, rail_offsets, sensors, obs, impact, dts)
+
     def describe(self) -> dict:
         return {"solver": self.kind, "n_dof": self.fe.n_dof, "n_modes": self.n,
                 "cutoff_hz": self.basis.cutoff_hz, "static_correction": self.static_correction}

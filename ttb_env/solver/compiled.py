@@ -18,10 +18,10 @@ Jacobians). The functions take their data as named tuples (built once by
 
 The structure's response at the rails enters the coupling iteration through the
 point displacements ``d = Bu0 + dBu(f)`` and slopes ``Bxu0 + dBxu(f)`` of the rail loads
-``f``: for the modal operator matrix-free (``dBu = B K_eff^-1 B^T f``), for the full
-order through the point compliance ``G = B K_eff^-1 B^T`` formed by sparse solves in
-Python (:mod:`ttb_env.solver.engine`). The iteration, the vehicle Newmark, contact and
-bumpstops are this module's, for both.
+``f``: for the modal operator matrix-free (``dBu = B K_eff^-1 B^T f``; its preparation
+and commit are :mod:`rom.step`'s), for the full order through the point compliance
+``G = B K_eff^-1 B^T`` formed by sparse solves (:mod:`ttb_env.solver.full_step`). The
+iteration, the vehicle Newmark, contact and bumpstops are this module's, for both.
 
 Status codes of a step: :data:`OK`, :data:`NOT_CONVERGED` (``max_iter`` reached),
 :data:`DIVERGED` (a vehicle coordinate non-finite or above 1 m / 1 rad),
@@ -40,6 +40,7 @@ from ..vehicle.model import bumpstop
 from .newmark import history_vectors, newmark_rates
 
 OK, NOT_CONVERGED, DIVERGED, OFF_TABLE, BRIDGE_DIVERGED = 0, 1, 2, 3, 4
+PENDING = -1               # a step the structure has not attempted (BridgeStep.run)
 MODAL, COMPLIANCE = 0, 1
 
 # scalar state slots (StateArrays.scal)
@@ -740,121 +741,6 @@ def record(veh, st, wk, sens_d, sens_a, amp, it, row, rec_tsv, rec_Q, rec_Y, rec
     rec_it[row] = it
 
 
-# ------------------------------------------------------------- modal steps
-@njit(cache=True)
-def modal_prepare(veh, mb, ex, st, wk, level, accel):
-    """Kinematics, rails, impact and the modal bridge's free response at the points for
-    one step; returns ``(n_on, V1, t1, s1, amp, c1_bridge)``."""
-    dt = veh.dts[level]
-    V1, Vm, t1, s1 = advance_train(st.scal, accel, dt, veh.ws_offsets, wk.x)
-    rails_at(ex, wk.x, V1, wk.base_d, wk.base_v, wk.psi)
-    amp = impact_amplitude(ex, st.scal, t1, s1, Vm, veh.head_coach_x)
-    wk.out_f[0] = amp
-    n_on = locate_on_deck(wk.x, mb.elem_x0, mb.elem_L, mb.x_end, wk.on, wk.elem, wk.sloc)
-    n = mb.M.shape[0]
-    # bridge Newmark (average acceleration): history, free response, velocity constant
-    gb, bb = 0.5, 0.25
-    c1 = gb / (bb * dt)
-    history_vectors(st.ub, st.vb, st.ab, dt, gb, bb, wk.x_m, wk.x_c)
-    wk.hist[:] = np.dot(mb.M, wk.x_m) + np.dot(mb.C, wk.x_c)
-    # v1 = c1 u1 + vconst: the velocity of u1 = 0
-    wk.du[:] = 0.0
-    newmark_rates(st.ub, st.vb, st.ab, wk.du, dt, gb, bb, wk.vconst, wk.x_m)
-    if amp != 0.0:
-        for i in range(n):
-            wk.hist[i] += mb.pattern[i, ex.pier] * amp
-    # mode shapes at the rails of the wheelsets on the deck (cubic in the local s)
-    P = mb.P
-    for p in range(n_on):
-        e = wk.elem[p]
-        sl = wk.sloc[p]
-        L = mb.elem_L[e]
-        s2 = sl * sl
-        s3 = s2 * sl
-        for s in range(2):
-            for j in range(2):
-                i = 4 * p + 2 * s + j
-                P0, P1, P2, P3 = P[e, s, 0, j], P[e, s, 1, j], P[e, s, 2, j], P[e, s, 3, j]
-                Bi = wk.B[i]
-                Bxi = wk.Bx[i]
-                for m in range(n):
-                    Bi[m] = P0[m] + sl * P1[m] + s2 * P2[m] + s3 * P3[m]
-                    Bxi[m] = (P1[m] + 2.0 * sl * P2[m] + 3.0 * s2 * P3[m]) / L
-                if j == 0:
-                    # the longitudinal wheel-rail force of the last step loads the deck
-                    # (explicitly: the deck's longitudinal motion does not reach the
-                    # contact, and the force changes slowly)
-                    fx = -st.long_force[wk.on[p], s] if veh.deck_long else 0.0
-                    if fx != 0.0:
-                        Px = mb.Px[e, s]
-                        Q0_, Q1_, Q2_, Q3_ = Px[0], Px[1], Px[2], Px[3]
-                        for m in range(n):
-                            wk.hist[m] += fx * (Q0_[m] + sl * Q1_[m] + s2 * Q2_[m] + s3 * Q3_[m])
-                r = 0.0
-                if amp != 0.0 and mb.R.shape[4]:
-                    k = ex.pier
-                    r = (mb.R[e, s, 0, j, k] + sl * mb.R[e, s, 1, j, k] + s2 * mb.R[e, s, 2, j, k]
-                         + s3 * mb.R[e, s, 3, j, k]) * amp
-                wk.resid[i] = r
-    wk.u_free[:] = np.dot(mb.Kinv[level], wk.hist)
-    n_pts = 4 * n_on
-    if n_on:
-        wk.Bu0[:n_pts] = np.dot(wk.B[:n_pts], wk.u_free)
-        wk.Bxu0[:n_pts] = np.dot(wk.Bx[:n_pts], wk.u_free)
-        wk.Bvc[:n_pts] = np.dot(wk.B[:n_pts], wk.vconst)
-    return n_on, V1, t1, s1, amp, c1
-
-
-@njit(cache=True)
-def modal_commit(mb, ex, st, wk, level, n_on, t1, amp, sens_d, sens_a):
-    """The bridge at the end of the step (the trial under the last iteration's loads)
-    and the sensors."""
-    dt = mb.dts[level]
-    if n_on:
-        # the last iteration's point response left the modal increment under these
-        # loads (wk.fvec) in wk.du
-        u1 = wk.u_free + wk.du
-    else:
-        u1 = wk.u_free.copy()
-    v1, a1 = wk.x_m, wk.x_c
-    newmark_rates(st.ub, st.vb, st.ab, u1, dt, 0.5, 0.25, v1, a1)
-    for i in range(u1.size):
-        if not (math.isfinite(u1[i]) and math.isfinite(v1[i])):
-            return BRIDGE_DIVERGED
-    st.ub[:] = u1
-    st.vb[:] = v1
-    st.ab[:] = a1
-    if mb.O.shape[0]:
-        sens_d[:] = np.dot(mb.O, u1)
-        if amp != 0.0 and mb.O_res.shape[1]:
-            sens_d[:] += mb.O_res[:, ex.pier] * amp
-        sens_a[:] = np.dot(mb.O, a1)
-    return OK
-
-
-@njit(cache=True)
-def modal_step(veh, mb, ex, st, wk, level, accel, commit_unconverged, sens_d, sens_a):
-    """One step of the modal operator at ``level``: committed when converged (or when
-    ``commit_unconverged``); the state is left as it was otherwise. Returns the
-    status."""
-    scal0 = st.scal.copy()
-    n_on, V1, t1, s1, amp, c1b = modal_prepare(veh, mb, ex, st, wk, level, accel)
-    equilibrium_tangent(veh, level, V1, wk)
-    status = iterate(MODAL, veh, mb, level, st, wk, n_on, V1, c1b, accel)
-    it = wk.out_int[0]
-    if status == OK or (status == NOT_CONVERGED and commit_unconverged):
-        bs = modal_commit(mb, ex, st, wk, level, n_on, t1, amp, sens_d, sens_a)
-        if bs != OK:
-            st.scal[:] = scal0
-            return bs
-        commit_vehicles(veh, st, wk, it, t1, s1, V1)
-    else:
-        st.scal[:] = scal0            # the impact trigger too
-        st.count[STEPS] += 1
-        st.count[ITERATIONS] += it
-    return status
-
-
 @njit(cache=True)
 def record_row(i, every, last):
     """Row of step ``i`` in a record of every ``every``-th step and the ``last``; -1 for
@@ -864,23 +750,3 @@ def record_row(i, every, last):
     if i == last:
         return i // every + 1
     return -1
-
-
-@njit(cache=True)
-def modal_steps(veh, mb, ex, st, wk, i0, i1, last, accel, rec_every, rec_tsv, rec_Q, rec_Y,
-                rec_carbody, rec_yw, rec_sd, rec_sa, rec_imp, rec_it):
-    """Steps ``i0 .. i1-1`` at the run's step; stops at the first one that does not
-    converge (the caller halves it). Returns ``(index of that step or i1, status)``;
-    rows as :func:`record_row` (clipped to the record's length)."""
-    sens_d = np.zeros(mb.O.shape[0])
-    sens_a = np.zeros(mb.O.shape[0])
-    for i in range(i0, i1):
-        status = modal_step(veh, mb, ex, st, wk, 0, accel, False, sens_d, sens_a)
-        if status != OK:
-            return i, status
-        row = record_row(i, rec_every, last)
-        if row >= 0:
-            record(veh, st, wk, sens_d, sens_a, wk.out_f[0], wk.out_int[0],
-                   min(row, rec_tsv.shape[0] - 1), rec_tsv, rec_Q, rec_Y, rec_carbody, rec_yw,
-                   rec_sd, rec_sa, rec_imp, rec_it)
-    return i1, OK

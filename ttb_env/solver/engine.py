@@ -28,37 +28,27 @@ beta = 0.3025`` (see :func:`~ttb_env.solver.model.build_model`):
    raised (divergence, derailment) with the time and wheelset. A derailment raised
    inside a halved step leaves the state at the last committed part.
 
-For the modal operator whole runs of steps go through one compiled call
-(:func:`~ttb_env.solver.compiled.modal_steps`); Python only sees the rare halved
-step. The full order forms the structure's point compliance by sparse solves each step
-and runs the same compiled iteration.
+The structure owns its side of a step (``model.bridge``, a
+:class:`~ttb_env.solver.structure.BridgeStep`): the modal bridge (:mod:`rom.step`) runs
+whole stretches of steps in one compiled call, so Python only sees the rare halved
+step; the full order (:mod:`ttb_env.solver.full_step`) forms its point compliance by
+sparse solves each step and runs the same compiled iteration. The engine never asks
+which one it holds.
 """
 from __future__ import annotations
 
 from dataclasses import dataclass
-from functools import lru_cache
 from time import perf_counter
 
 import numpy as np
 
 from ..progress import steps as progress_steps
 from . import compiled as cc
-from .compiled import ModalArrays
 from .excitation import Excitation
 from .model import MAX_HALVINGS, Model
-from .newmark import DivergenceError, NewmarkState, WheelsetOffTable
+from .newmark import DivergenceError, WheelsetOffTable
 from .result import TrainResult
 from .state import State
-
-
-@lru_cache(maxsize=1)
-def _dummy_modal() -> ModalArrays:
-    """Placeholder modal arrays for the compiled iteration of the full order (which
-    reads its point compliance instead)."""
-    z1, z2 = np.zeros(1), np.zeros((1, 1))
-    return ModalArrays(z2, z2, np.zeros((1, 1, 1)), z1, z1, z1, 0.0, np.zeros((1, 2, 4, 2, 1)),
-                       np.zeros((1, 2, 4, 1)), np.zeros((1, 2, 4, 2, 0)), np.zeros((1, 0)),
-                       np.zeros((0, 1)), np.zeros((0, 0)))
 
 
 @dataclass
@@ -107,88 +97,19 @@ def _raise(model: Model, state: State, status: int, level: int) -> None:
                           f"solver.dt_s ({note})")
 
 
-def _full_step(model: Model, ex, st, level: int, accel: float, commit_unconverged: bool,
-               sens_d: np.ndarray, sens_a: np.ndarray) -> int:
-    """One full-order step: the structure's point compliance from sparse solves, then
-    the compiled iteration; committed as :func:`compiled.modal_step` commits."""
-    veh, wk, sa = model.veh, st.work, st.arrays
-    dt = float(veh.dts[level])
-    scal0 = sa.scal.copy()
-    V1, Vm, t1, s1 = cc.advance_train(sa.scal, accel, dt, veh.ws_offsets, wk.x)
-    cc.rails_at(ex, wk.x, V1, wk.base_d, wk.base_v, wk.psi)
-    amp = cc.impact_amplitude(ex, sa.scal, t1, s1, Vm, veh.head_coach_x)
-    wk.out_f[0] = amp
-    op = model.structure
-    integ = model.bridge_integrator(level)
-    bridge = NewmarkState(float(sa.scal[cc.T]), sa.ub, sa.vb, sa.ab)
-    hist = integ.history(bridge)
-    if amp:
-        hist = hist + model.impact.patterns[:, ex.pier] * amp
-    vconst = integ.rates(bridge, np.zeros_like(hist))[0]        # v1 = c1 u1 + vconst
-    c1 = 0.5 / (0.25 * dt)
-    on = np.flatnonzero(model.sampler.on_deck(wk.x))
-    n_on = on.size
-    W = None
-    wk.resid[:] = 0.0
-    if n_on:
-        wk.on[:n_on] = on
-        xp = np.repeat(wk.x[on], 2)
-        offs = np.tile(model.rail_offsets, (n_on, 1))
-        coef, dcoef, idx = model.sampler.sample(xp, offs, slope=True)
-        B = op.point_operator(coef[:, 1:3, :], idx)
-        Bx = op.point_operator(dcoef[:, 1:3, :], idx)
-        # the longitudinal wheel-rail forces of the last step load the deck (as in the
-        # compiled modal step)
-        if veh.deck_long:
-            B_long = op.point_operator(coef[:, 0:1, :], idx)
-            hist = hist - B_long.T @ sa.long_force[on].reshape(-1)
-    u_free = integ.solve(hist)
-    if n_on:
-        W = integ.solve(np.asarray(B.T.todense()))             # (n, 4 n_on)
-        n_p = 4 * n_on
-        wk.G[:n_p * n_p] = np.asarray(B @ W).ravel()
-        wk.Gx[:n_p * n_p] = np.asarray(Bx @ W).ravel()
-        wk.Bu0[:n_p] = B @ u_free
-        wk.Bxu0[:n_p] = Bx @ u_free
-        wk.Bvc[:n_p] = B @ vconst
-    cc.equilibrium_tangent(veh, level, V1, wk)
-    status = cc.iterate(cc.COMPLIANCE, veh, _dummy_modal(), level, sa, wk, n_on, V1, c1,
-                        float(accel))
-    it = int(wk.out_int[0])
-    if status == cc.OK or (status == cc.NOT_CONVERGED and commit_unconverged):
-        u1 = u_free + (W @ wk.fvec[:4 * n_on] if n_on else 0.0)
-        v1, a1 = integ.rates(bridge, u1)
-        if not (np.isfinite(u1).all() and np.isfinite(v1).all()):
-            sa.scal[:] = scal0
-            return cc.BRIDGE_DIVERGED
-        sa.ub[:], sa.vb[:], sa.ab[:] = u1, v1, a1
-        if sens_d.size:
-            sens_d[:] = model.sensor_obs @ u1
-            sens_a[:] = model.sensor_obs @ a1
-        cc.commit_vehicles(veh, sa, wk, it, t1, s1, V1)
-    else:
-        sa.scal[:] = scal0
-        sa.count[cc.STEPS] += 1
-        sa.count[cc.ITERATIONS] += it
-    return status
-
-
 def _one(model: Model, ex, st: State, level: int, accel: float, sens_d, sens_a) -> int:
     """One attempt at ``level``, committed unless it fails (at the finest level a
     non-converged step is committed)."""
-    last = level == MAX_HALVINGS
-    if model.modal is not None:
-        return cc.modal_step(model.veh, model.modal, ex, st.arrays, st.work, level,
-                             float(accel), last, sens_d, sens_a)
-    return _full_step(model, ex, st, level, accel, last, sens_d, sens_a)
+    return model.bridge.attempt(model, ex, st, level, accel, level == MAX_HALVINGS, sens_d,
+                                sens_a)
 
 
 def _advance(model: Model, ex, st: State, level: int, accel: float, sens_d, sens_a,
-             failed: int = cc.OK) -> bool:
+             failed: int = cc.PENDING) -> bool:
     """A step at ``level``, halved where it fails; returns whether every part converged
     (raises where a divergence or derailment persists at the finest level). ``failed``:
     the status of an attempt at this level already made (by the compiled stretch)."""
-    status = failed if failed != cc.OK else _one(model, ex, st, level, accel, sens_d, sens_a)
+    status = failed if failed != cc.PENDING else _one(model, ex, st, level, accel, sens_d, sens_a)
     if status != cc.OK and level == 0 and st.work.out_int[2]:
         # a tangent kept from an earlier step may no longer fit (a wheel that has left
         # its flange): the step is tried again from the equilibrium tangents before it
@@ -239,14 +160,11 @@ def _steps(model: Model, ex, state: State, i0: int, i1: int, last: int, rec: Rec
     wk = state.work
     i = i0
     while i < i1:
-        if model.modal is not None:
-            # a run of steps in one compiled call, up to the first that needs halving
-            i, status = cc.modal_steps(model.veh, model.modal, ex, state.arrays, wk, i, i1,
-                                       last, float(accel), every, *rec.args())
-            if status == cc.OK:
-                break
-        else:
-            status = cc.OK
+        # the structure runs what it can in one call (the modal bridge: a stretch of
+        # steps up to the first that needs halving; the full order: none, PENDING)
+        i, status = model.bridge.run(model, ex, state, i, i1, last, accel, every, rec.args())
+        if status == cc.OK:
+            break
         if not _advance(model, ex, state, 0, accel, sens_d, sens_a, failed=status):
             state.arrays.count[cc.UNCONVERGED] += 1
         row = cc.record_row(i, every, last)

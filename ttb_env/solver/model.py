@@ -2,14 +2,15 @@
 
 :class:`Model` holds the train, the contact table, the structure operator, the sensors,
 the unit impact loads of every pier and the arrays the compiled step reads
-(:class:`~ttb_env.solver.compiled.VehicleArrays`, and for the modal operator
-:class:`~ttb_env.solver.compiled.ModalArrays`). What varies from run to run (the
+(:class:`~ttb_env.solver.compiled.VehicleArrays`), with the structure's side of a
+step (:class:`~ttb_env.solver.structure.BridgeStep`). What varies from run to run (the
 irregularity sample, the impact, the rail deformation of a thermal state) is the
 :class:`~ttb_env.solver.excitation.Excitation`; what evolves is the
 :class:`~ttb_env.solver.state.State`.
 
-Factorisations (the full-order Newmark LU per step level) are built lazily in each
-process and never pickled, so a model can go to worker processes.
+Factorisations (the full-order Newmark LU per step level, in its
+:class:`~ttb_env.solver.full_step.FullOrderStep`) are built lazily in each process and
+never pickled, so a model can go to worker processes.
 
 Vehicle coordinates are deviations from equilibrium on rigid level track, and the
 wheel-rail forces enter as their deviation from the equilibrium ones (standing, or
@@ -18,7 +19,7 @@ track stays exactly in equilibrium: at rest with ``Q = Q0``.
 """
 from __future__ import annotations
 
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 import scipy.sparse as sp
@@ -29,8 +30,9 @@ from ..contact.kernel import pack_table, static_approach, wheel_rail_forces
 from ..track.rail_support import RailSupport, augment
 from ..vehicle.model import PITCH, Train, longitudinal_loads
 from .bridge_only import SensorSet
-from .compiled import ModalArrays, VehicleArrays
-from .structure import StructureOperator
+from .compiled import VehicleArrays
+from .newmark import effective_matrix
+from .structure import BridgeStep, StructureOperator
 
 MAX_HALVINGS = 2
 """A step that fails is redone as two of dt/2, and those down to dt/4."""
@@ -61,15 +63,16 @@ class Model:
     veh : VehicleArrays
         Vehicle matrices (with the elastic rail dofs, if any), wheelset maps, contact
         table and equilibrium forces.
-    modal : ModalArrays or None
-        The modal bridge as the compiled step reads it; ``None`` for the full order.
+    bridge : BridgeStep
+        The structure's side of a step (``structure.stepper(...)``): the modal
+        bridge's compiled arrays, or the full order's point compliance by sparse solves.
     impact : ImpactLoads or None
         Unit impact loads of every pier.
 
     Nothing of a run lives here: the scratch arrays and the tangent cache are the
     State's, the rail deformation of a thermal state is an Excitation term. The only
     thing built lazily is the full order's factorised Newmark matrix per step level
-    (:meth:`bridge_integrator`), a function of the model alone.
+    (in ``bridge``), a function of the model alone.
     """
 
     train: Train
@@ -80,20 +83,11 @@ class Model:
     rail_offsets: np.ndarray
     dt: float
     veh: VehicleArrays
-    modal: ModalArrays | None
+    bridge: BridgeStep
     sampler: DeckSampler
     sensor_obs: object
     impact: ImpactLoads | None = None
     bridge_length_m: float = 0.0
-    _lazy: dict = field(default_factory=dict, init=False, repr=False, compare=False)
-
-    def __getstate__(self):
-        state = dict(self.__dict__)
-        state["_lazy"] = {}
-        return state
-
-    def __setstate__(self, state):
-        self.__dict__.update(state)
 
     @property
     def n_ws(self) -> int:
@@ -126,17 +120,6 @@ class Model:
                              f"allowed: {', '.join(sorted(allowed))}")
         return replace(self, veh=_with_equilibrium(self.veh._replace(**changes)))
 
-    def bridge_integrator(self, level: int):
-        """The full-order bridge's :class:`~ttb_env.solver.newmark.Newmark` (average
-        acceleration, sparse LU) at the step of ``level``, built once per process."""
-        from .newmark import Newmark
-
-        key = ("newmark", level)
-        if key not in self._lazy:
-            op = self.structure
-            self._lazy[key] = Newmark(op.M, op.C, op.K, self.dt / 2**level)
-        return self._lazy[key]
-
 
 def _with_equilibrium(veh: VehicleArrays) -> VehicleArrays:
     """``veh`` with its reference (equilibrium) wheel-rail forces on level rigid track,
@@ -157,11 +140,6 @@ def _with_equilibrium(veh: VehicleArrays) -> VehicleArrays:
         gen0.append(gen)
         rl0.append(rl)
     return veh._replace(gen0=np.array(gen0), rl0=np.array(rl0))
-
-
-def _effective(M, C, K, gamma: float, beta: float, dt: float) -> np.ndarray:
-    """Newmark effective stiffness ``K + C gamma/(beta dt) + M/(beta dt^2)``."""
-    return K + C * gamma / (beta * dt) + M / (beta * dt**2)
 
 
 def _condensation(M, C, K, long_load, bump, contact_dofs, ws_coach, gamma: float, beta: float,
@@ -189,7 +167,7 @@ def _condensation(M, C, K, long_load, bump, contact_dofs, ws_coach, gamma: float
     Ut[:, n_wc * m_ws:, :] = bump
     out = {k: [] for k in ("S", "E", "KiM", "KiC", "KiL")}
     for h in dts:
-        Keff = _effective(M, C, K, gamma, beta, h)
+        Keff = effective_matrix(M, C, K, h, gamma, beta)
         S_l, E_l, M_l, C_l, L_l = [], [], [], [], []
         for c in range(n_c):
             T = np.linalg.solve(Keff[c], Ut[c].T)                  # K_eff^-1 U
@@ -204,45 +182,6 @@ def _condensation(M, C, K, long_load, bump, contact_dofs, ws_coach, gamma: float
     out = {k: np.ascontiguousarray(np.array(v, float)) for k, v in out.items()}
     out["Ut"] = np.ascontiguousarray(Ut)
     return out
-
-
-def _modal_arrays(structure, sampler: DeckSampler, rail_offsets: np.ndarray, sensors: SensorSet,
-                  obs: np.ndarray, impact: ImpactLoads | None, dts: np.ndarray) -> ModalArrays:
-    """The modal bridge for the compiled step: mode shapes at the two rails per deck
-    element as cubic monomials in the local coordinate (exact: the Hermite
-    interpolation of :class:`~ttb_env.bridge.sampler.DeckSampler` projected on the
-    modes), the impact residual the same way, Newmark inverses per step level."""
-    phi = structure.basis.shapes
-    n = structure.n
-    ne = sampler.elems.size
-    r = np.asarray(rail_offsets, float)
-    P = np.zeros((ne, 2, 4, 2, n))
-    Px = np.zeros((ne, 2, 4, n))
-    res = impact.residual if impact is not None and impact.residual is not None else None
-    n_res = 0 if res is None else res.shape[1]
-    R = np.zeros((ne, 2, 4, 2, n_res))
-    for s in range(2):
-        off = np.zeros((3, 3))
-        off[0, 1], off[0, 2] = -r[s, 2], r[s, 1]
-        off[1, 0], off[1, 2] = r[s, 2], -r[s, 0]
-        off[2, 0], off[2, 1] = -r[s, 1], r[s, 0]
-        for m in range(4):
-            full = (sampler._U[:, m] - off @ sampler._Th[:, m]) * sampler.mask[:, None, :]
-            coef = full[:, 1:3, :]                                 # lateral, vertical
-            P[:, s, m] = np.einsum("ecj,ejm->ecm", coef, phi[sampler.idx])
-            Px[:, s, m] = np.einsum("ej,ejm->em", full[:, 0, :], phi[sampler.idx])
-            if n_res:
-                R[:, s, m] = np.einsum("ecj,ejp->ecp", coef, res[sampler.idx])
-    M, C, K = (np.ascontiguousarray(np.asarray(a, float))
-               for a in (structure.M, structure.C, structure.K))
-    Kinv = np.array([np.linalg.inv(_effective(M, C, K, 0.5, 0.25, dt)) for dt in dts])
-    O = np.ascontiguousarray(obs, float)
-    O_res = (np.asarray(sensors.S @ res).reshape(-1, n_res) if n_res and sensors.S.shape[0]
-             else np.zeros((O.shape[0], n_res)))
-    pattern = (np.ascontiguousarray(impact.generalised) if impact is not None
-               else np.zeros((n, 0)))
-    return ModalArrays(M, C, Kinv, dts, sampler.x0.copy(), sampler.L.copy(), sampler.x_end,
-                       P, Px, R, pattern, O, np.ascontiguousarray(O_res))
 
 
 def build_model(train: Train, table: ContactTable, structure: StructureOperator,
@@ -317,15 +256,10 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
     veh = _with_equilibrium(veh)
     sampler = DeckSampler(structure.fe)
     offs = np.asarray(rail_offsets, float)
-    if sensors.S.shape[0]:
-        obs = structure.observation(sensors.S)
-    else:
-        n = structure.n
-        obs = np.zeros((0, n)) if structure.kind == "reduced" else sp.csr_matrix((0, n))
-    modal = (_modal_arrays(structure, sampler, offs, sensors, obs, impact, dts)
-             if structure.kind == "reduced" else None)
+    obs = structure.observation(sensors.S)
+    bridge = structure.stepper(sampler, offs, sensors, obs, impact, dts)
     return Model(train=train, table=table, structure=structure, sensors=sensors,
-                 support=rail_support, rail_offsets=offs, dt=float(dt), veh=veh, modal=modal,
+                 support=rail_support, rail_offsets=offs, dt=float(dt), veh=veh, bridge=bridge,
                  sampler=sampler, sensor_obs=obs, impact=impact,
                  bridge_length_m=float(bridge_length_m))
 
@@ -357,20 +291,17 @@ def _digest(h, obj) -> None:
 
 
 def fingerprint(model: Model) -> str:
-    """SHA-256 of everything a run on ``model`` reads: the compiled vehicle and modal
-    arrays, the contact table, the structure's matrices, the deck sampler, the sensors'
-    observation, the unit impact loads, the rail offsets and the time step. Two models
+    """SHA-256 of everything a run on ``model`` reads: the compiled vehicle arrays and
+    those of the structure's step, the contact table, the structure's matrices, the deck
+    sampler, the sensors' observation, the unit impact loads, the rail offsets and the time step. Two models
     with the same fingerprint step identically."""
     import hashlib
 
     h = hashlib.sha256()
     op = model.structure
-    basis = getattr(op, "basis", None)
     smp = model.sampler
-    for part in (model.veh, model.modal, model.table, op.M, op.C, op.K,
-                 None if basis is None else basis.shapes, smp.x0, smp.L, smp.idx, smp.mask, smp._U,
-                 smp._Th,
-                 model.sensor_obs, model.impact, model.rail_offsets, model.dt,
+    for part in (model.veh, model.bridge.arrays, model.table, op.M, op.C, op.K, smp.x0, smp.L,
+                 smp.idx, smp.mask, smp._U, smp._Th, model.sensor_obs, model.impact, model.rail_offsets, model.dt,
                  model.bridge_length_m):
         _digest(h, part)
     return h.hexdigest()

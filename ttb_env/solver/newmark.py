@@ -61,6 +61,11 @@ class NewmarkState:
         return cls(t, z.copy(), z.copy(), z.copy())
 
 
+def effective_matrix(M, C, K, dt: float, gamma: float = 0.5, beta: float = 0.25):
+    """Newmark's effective stiffness ``K + C gamma/(beta dt) + M/(beta dt^2)``."""
+    return K + (gamma / (beta * dt)) * C + (1.0 / (beta * dt**2)) * M
+
+
 class Newmark:
     """Implicit Newmark integrator for a fixed time step (average acceleration by
     default: ``gamma = 1/2``, ``beta = 1/4``, unconditionally stable, no numerical
@@ -82,7 +87,7 @@ class Newmark:
         self.sparse = sp.issparse(K)
         self._c0 = 1.0 / (beta * dt**2)
         self._c1 = gamma / (beta * dt)
-        keff = K + self._c1 * C + self._c0 * M
+        keff = effective_matrix(M, C, K, dt, gamma, beta)
         if self.sparse:
             self._lu = sla.splu(sp.csc_matrix(keff))
             self._solve = self._lu.solve

@@ -128,9 +128,8 @@ def new_workspace(model) -> WorkArrays:
     n_c, nd = veh.M.shape[:2]
     mz = veh.S.shape[3]
     n_ws = veh.ws_coach.size
-    n_b = model.structure.n if model.modal is not None else 1
+    n_b, n_pg = model.bridge.workspace_sizes(n_ws)
     n_p = 4 * n_ws
-    n_pg = n_p if model.modal is None else 1
     n_lev = veh.dts.size
     z = np.zeros
     return WorkArrays(

@@ -11,7 +11,11 @@ coordinates ``q`` together with three maps to and from the physical free dofs of
   response that ``q`` cannot represent (zero for the full order).
 
 The full order is the identity; :class:`rom.ReducedStructure` is the modal projection.
-Nothing in ``ttb_env.solver`` needs to know which one it holds.
+
+Each also owns its side of a coupled step: :meth:`stepper` gives a :class:`BridgeStep`
+(:class:`ttb_env.solver.full_step.FullOrderStep`, :class:`rom.step.ModalStep`) that
+prepares the point responses at the rails, runs the shared coupling iteration and
+commits the bridge. Nothing in ``ttb_env.solver`` needs to know which one it holds.
 """
 from __future__ import annotations
 
@@ -21,6 +25,27 @@ import numpy as np
 import scipy.sparse as sp
 
 from ..bridge.model import FrameModel
+
+
+@runtime_checkable
+class BridgeStep(Protocol):
+    """A structure's side of the coupled step (held by the Model as ``model.bridge``).
+
+    ``attempt`` takes one step at ``level`` (``dt / 2**level``) and returns a status
+    of :mod:`ttb_env.solver.compiled` (committed when OK, or when not converged and
+    ``commit_unconverged``; otherwise the state is left as it was); ``run`` takes the
+    steps ``i0 .. i1-1`` it can in one call and returns ``(index, status)`` of the
+    first it could not (``PENDING``: not attempted). ``arrays``: what its compiled
+    code reads (None if nothing beyond the structure's matrices)."""
+
+    mode: int
+    arrays: object
+
+    def workspace_sizes(self, n_ws: int) -> tuple[int, int]: ...
+    def attempt(self, model, ex, st, level: int, accel: float, commit_unconverged: bool,
+                sens_d: np.ndarray, sens_a: np.ndarray) -> int: ...
+    def run(self, model, ex, st, i0: int, i1: int, last: int, accel: float, every: int,
+            rec_args: tuple) -> tuple[int, int]: ...
 
 
 @runtime_checkable
@@ -40,6 +65,8 @@ class StructureOperator(Protocol):
     def observation(self, S: sp.spmatrix) -> sp.spmatrix | np.ndarray: ...
     def static_residual(self, P: np.ndarray) -> np.ndarray | None: ...
     def point_operator(self, coef: np.ndarray, idx: np.ndarray): ...
+    def stepper(self, sampler, rail_offsets: np.ndarray, sensors, obs, impact,
+                dts: np.ndarray) -> BridgeStep: ...
 
 
 class FullOrderStructure:
@@ -83,6 +110,13 @@ class FullOrderStructure:
         cols = np.repeat(idx[:, None, :], c, axis=1).ravel()
         indptr = np.arange(0, k * c * m + 1, m)
         return sp.csr_matrix((coef.ravel(), cols, indptr), shape=(k * c, self.n))
+
+    def stepper(self, sampler, rail_offsets: np.ndarray, sensors, obs, impact,
+                dts: np.ndarray):
+        """This structure's side of a coupled step (:class:`~ttb_env.solver.full_step.
+        FullOrderStep`: point compliance by sparse solves)."""
+        from .full_step import FullOrderStep
+        return FullOrderStep(self, sampler, rail_offsets, impact, obs, dts)
 
     def describe(self) -> dict:
         return {"solver": self.kind, "n_dof": self.n}
