@@ -9,7 +9,7 @@ rails, which any perturbation of the numerics moves by 5-20 % (dt 1 / 0.5 / 0.25
 H 30.2 / 27.9 / 30.2 kN; ROM against full order at one dt: H 5 %, car body lateral
 12 %; measured in docs/verification.md). That scatter is a property of the impact, not
 of the operator or the step; without it the same comparison measures the ROM and the
-time step themselves (2 coaches: ROM 0.02 %, dt/2 0.2 %).
+time step themselves (2 coaches: ROM 0.02 % on the train maxima, dt/2 0.2 %).
 """
 import pytest
 
@@ -35,16 +35,20 @@ def _run(overrides):
 @pytest.mark.parametrize("shape", ["barge", "bulb"])
 def test_reduced_reproduces_full_order_with_train(shape):
     full, red = (_run([f"event.type='{shape}'", f"solver.kind='{k}'"]) for k in ("full", "reduced"))
-    # 5 % (issue) on the wheel- and train-level maxima; 2 % on the bridge (the ROM's own
-    # criterion). Measured, 2 coaches: every index within 0.03 %.
+    # The ROM's truncation error (118 modes below the cutoff), measured this way on
+    # 2 coaches / 8 coaches: the train maxima within 0.024 % / 0.011 %, the car-body
+    # peaks within 0.21 % / 0.28 % (band-passed peaks carry the truncated modes through
+    # the suspension), the bridge within 0.020 % / 0.019 %. Tolerances: 0.2 %, 0.5 % and
+    # 0.1 %, about 2-10x what they measure; an operator error (a lost term, a wrong
+    # rail offset) is percent-size
     for key in MAXIMA:
-        assert red["train"][key] == pytest.approx(full["train"][key], rel=0.05), key
+        assert red["train"][key] == pytest.approx(full["train"][key], rel=2e-3), key
     fa, ra = full["train"]["max_carbody_acc_m_s2"], red["train"]["max_carbody_acc_m_s2"]
     for d in ("lateral", "vertical"):
-        assert ra[d] == pytest.approx(fa[d], rel=0.05), d
+        assert ra[d] == pytest.approx(fa[d], rel=5e-3), d
     for sensor in ("deck_x240", "impact_point"):
         assert red["bridge"]["sensors"][sensor]["peak_disp_m"]["y"] == pytest.approx(
-            full["bridge"]["sensors"][sensor]["peak_disp_m"]["y"], rel=0.02)
+            full["bridge"]["sensors"][sensor]["peak_disp_m"]["y"], rel=1e-3)
 
 
 def test_train_maxima_converge_in_dt():

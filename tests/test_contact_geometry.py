@@ -177,9 +177,6 @@ def test_hertz_sphere_on_plane_and_ellipse_orientation():
 def test_kalker_table_and_fastsim_limits():
     assert kalker_coefficients(1.0, 0.25) == pytest.approx((4.12, 3.67, 1.47))
     assert kalker_coefficients(2.0, 0.25) == pytest.approx((5.10, 4.90, 2.62))
-    # continuity between the table and the asymptotes at a/b = 0.1 (within 10 %)
-    inside, outside = kalker_coefficients(0.1, 0.25), kalker_coefficients(0.0999, 0.25)
-    np.testing.assert_allclose(inside, outside, rtol=0.1)
     G, a, b, N = 8.2e10, 6e-3, 5e-3, 1e5
     c11, c22, _ = kalker_coefficients(a / b, 0.25)
     fx = fastsim(1e-5, 0.0, 0.0, a, b, N, 0.3, G, 0.25, n=40)[0]
@@ -245,3 +242,19 @@ def test_kernel_forces_are_continuous_in_y_with_contact_damping(c_n):
     # the damping force would be c_n * 0.2 m/s * (change of slope), ~1e5 N
     assert worst < 1e-3 * 70e3 * 1e-3, worst
     assert math.isfinite(worst)
+
+
+@pytest.mark.xfail(strict=True, reason=(
+    "Kalker's table (3 digits) and the asymptotic formulas do not join: at a/b = 0.1 "
+    "C11, C22, C23 jump by 0.6, 2.1 and 5.2 %, at a/b = 10 by 3.7, 2.4 and 0.1 %; "
+    "26 % of the case-A table's patches (a/b up to 24) use the a >> b asymptote, so the "
+    "creep coefficients jump along y where a/b crosses 10. Joining them moves every "
+    "run's numbers (a SOLVER_VERSION bump and a rebuild of the bundled surrogates): "
+    "issue 20's closing note"))
+@pytest.mark.parametrize("edge", [0.1, 10.0])
+def test_kalker_coefficients_are_continuous_where_the_asymptotes_take_over(edge):
+    # either side of the switch, 1e-6 apart in a/b: the coefficients' own change over
+    # that step is ~1e-6 relative, so a joint within 1e-4 is continuous
+    inside = kalker_coefficients(edge, 0.25)
+    outside = kalker_coefficients(edge * (1 - 1e-6) if edge < 1 else edge * (1 + 1e-6), 0.25)
+    np.testing.assert_allclose(inside, outside, rtol=1e-4)

@@ -13,9 +13,9 @@ from .model import ImpactLoads, Model, build_model
 from .newmark import DivergenceError, Newmark, NewmarkState, WheelsetOffTable
 from .result import TrainResult
 from .state import Diagnostics, State, initial_state
-from .structure import FullOrderStructure, StructureOperator
+from .structure import BridgeStep, FullOrderStructure, StructureOperator
 
-__all__ = ["SOLVER_VERSION", "Diagnostics", "DivergenceError", "Excitation", "FullOrderStructure", "Impact",
+__all__ = ["SOLVER_VERSION", "BridgeStep", "Diagnostics", "DivergenceError", "Excitation", "FullOrderStructure", "Impact",
            "ImpactLoads", "Model", "Newmark", "NewmarkState", "RailTerm", "Records", "State",
            "StructureOperator", "TrainResult", "WheelsetOffTable", "build_model",
            "initial_state", "simulate", "step"]

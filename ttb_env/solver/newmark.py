@@ -63,7 +63,7 @@ class NewmarkState:
 
 def effective_matrix(M, C, K, dt: float, gamma: float = 0.5, beta: float = 0.25):
     """Newmark's effective stiffness ``K + C gamma/(beta dt) + M/(beta dt^2)``."""
-    return K + (gamma / (beta * dt)) * C + (1.0 / (beta * dt**2)) * M
+    return K + C * gamma / (beta * dt) + M / (beta * dt**2)
 
 
 class Newmark:
