@@ -569,3 +569,16 @@ def solve_stage(model: TrackBridgeInteraction, state: InteractionState, loads: S
             continue
         done = frac
     return st
+
+
+EN1991_BRAKING_N_M = 20e3       # EN 1991-2 6.5.3 (2): braking 20 kN/m (at most 6000 kN)
+
+
+def braking_from_train(train, adhesion: float = 0.25) -> tuple[float, float]:
+    """Braking of a :class:`~ttb_env.vehicle.model.Train` on the rails: ``adhesion``
+    times its weight on the wheels, spread over its length (case E: 0.25). Returns
+    ``(braking_N_m, length_m)``."""
+    if not 0.0 < adhesion <= 1.0:
+        raise ValueError(f"adhesion = {adhesion!r}: must be in (0, 1]")
+    weight = 2.0 * float(np.sum(train.static_wheel_loads))      # two wheels per wheelset
+    return adhesion * weight / train.length, float(train.length)
