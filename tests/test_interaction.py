@@ -353,3 +353,41 @@ def test_uic_e13_against_opensees_at_16_train_positions():
         worst_s = max(worst_s, np.abs(r.rail_force_N - f_os).max() / scale)
         worst_d = max(worst_d, abs(r.deck_disp_m[0][-1, 0] - end_os) / abs(end_os))
     assert worst_s < 1e-6 and worst_d < 1e-6, (worst_s, worst_d)
+
+
+def test_the_fe_frame_gives_what_the_beam_deck_gives_on_a_simply_supported_span():
+    # the bundled 25 m simply supported span (fixed at its start abutment) as the
+    # toolkit's FE frame, and as an InteractionDeck of the same section on a rigid
+    # fixed bearing (1e16 N/m) and a roller: the same beam on the same 0.625 m mesh, so
+    # the FE frame's coupling (its free dofs beside the rails, the rail-level rows of
+    # its point matrix, its thermal load vector, the vertical load by Gauss points)
+    # must reproduce the beam deck to round-off and the bearing's 1e-16 N/m
+    # compliance: 1e-6 (measured 1e-8 thermal, 2e-9 with the train)
+    from ttb_env.scenario import load
+    from ttb_env.simulation import compile_bridge
+    from ttb_env.track.interaction import FrameInteraction
+
+    s = load("simply-supported-beam")
+    cb = compile_bridge(s, "full")
+    d, e = s.bridge.deck, 1.2
+    res = TrackResistance.uic_ballasted()
+    EA_r = E_RAIL * A_RAIL
+    frame = FrameInteraction(cb.fe, length_m=25.0, rail_offset_m=(0.0, 0.0, e), rail_EA_N=EA_r,
+                             rail_alpha_1_degC=ALPHA_RAIL, deck_resistance=res,
+                             embankment_resistance=res, element_m=0.625, embankment_m=200.0)
+    deck = InteractionDeck(0.0, 25.0, d.E_Pa * d.A_m2, d.E_Pa * d.I_vertical_m4, e,
+                           d.alpha_T_1_degC, (DeckSupport(0.0, 1e16), DeckSupport(25.0, 0.0)))
+    beam = TrackBridgeInteraction(TrackBridge((deck,), EA_r, ALPHA_RAIL, res, res,
+                                              embankment_m=200.0, element_m=0.625))
+    stages = (StageLoads(deck_dT_degC=30.0),
+              StageLoads(vertical_N_m=80e3, braking_N_m=20e3, train_m=(-100.0, 20.0)))
+    a, b = frame.initial_state(), beam.initial_state()
+    for ld in stages:
+        a, b = solve_stage(frame, a, ld), solve_stage(beam, b, ld)
+        ra, rb = frame.result(a), beam.result(b)
+        np.testing.assert_allclose(ra.rail_force_N, rb.rail_force_N, rtol=0,
+                                   atol=1e-6 * np.abs(rb.rail_force_N).max())
+        on = np.isfinite(rb.deck_top_disp_m)
+        np.testing.assert_allclose(ra.deck_top_disp_m[on], rb.deck_top_disp_m[on], rtol=0,
+                                   atol=1e-6 * np.abs(rb.deck_top_disp_m[on]).max())
+    assert frame.frame_displacement(a).shape == (cb.fe.n_dof,)

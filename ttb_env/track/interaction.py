@@ -10,8 +10,9 @@ The model (per track, both rails together):
   rigid arm ``e`` to the rail level, so a deck rotation ``theta`` moves the deck top by
   ``-e theta`` and vertical loads on the deck load the rails through bending too;
 - each deck rests on **supports**: a longitudinal spring (a fixed bearing on its pier
-  and foundation, or a rigid-frame pier; the stiffness is the caller's, e.g. from the
-  FE frame) and a vertical support; a movable bearing is a vertical support only;
+  and foundation, or a rigid-frame pier) and a vertical support; a movable bearing is a
+  vertical support only. Or, with :class:`FrameInteraction`, the decks, piers,
+  bearings and foundations are one of the toolkit's FE bridges as built;
 - between rail and deck top (or ground on the embankments) the **longitudinal
   resistance** per unit length is elastic - perfectly plastic: slope ``r / u0`` up to
   the plateau ``r``, unloaded ``r_u`` or, under the train, loaded ``r_l`` (UIC 774-3
@@ -263,6 +264,30 @@ def _grid(a: float, b: float, h: float) -> np.ndarray:
     return np.linspace(a, b, n + 1)
 
 
+def _springs_of(x: np.ndarray, extents: list) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The resistance springs of a rail grid: each half element of track holds its rail
+    node to what lies under that half (the deck ``k`` whose extent holds it, -1: the
+    embankment); the halves at a node that hold it to the same thing are one spring, so
+    a deck end node has one spring to the deck and one to the embankment. Returns each
+    spring's node, length of track and deck."""
+    dx = np.diff(x)
+    s_node, s_len, s_deck = [], [], []
+    for e in range(x.size - 1):
+        xm = 0.5 * (x[e] + x[e + 1])
+        dk = next((k for k, (a, b) in enumerate(extents) if a - 1e-9 <= xm <= b + 1e-9), -1)
+        for i in (e, e + 1):
+            s_node.append(i)
+            s_len.append(0.5 * dx[e])
+            s_deck.append(dk)
+    s_node, s_len, s_deck = np.array(s_node), np.array(s_len), np.array(s_deck)
+    n_ext = len(extents) + 1
+    key = s_node * n_ext + (s_deck + 1)
+    uniq, inv = np.unique(key, return_inverse=True)
+    length = np.zeros(uniq.size)
+    np.add.at(length, inv, s_len)
+    return uniq // n_ext, length, uniq % n_ext - 1
+
+
 def _mesh(tb: TrackBridge) -> _Mesh:
     h = tb.element_m
     x1 = tb.decks[-1].x1_m + tb.embankment_m
@@ -295,11 +320,6 @@ def _mesh(tb: TrackBridge) -> _Mesh:
         cols.append(j)
         vals.append(v)
 
-    # rails: bars
-    for e in range(n - 1):
-        k = tb.rail_EA_N / dx[e]
-        for a, b, sg in ((e, e, 1), (e + 1, e + 1, 1), (e, e + 1, -1), (e + 1, e, -1)):
-            add(a, b, sg * k)
     # decks: beams (u, w, theta) per node
     fixed = [0, n - 1]
     for k, d in enumerate(tb.decks):
@@ -324,7 +344,9 @@ def _mesh(tb: TrackBridge) -> _Mesh:
                 add(o + 3 * m, o + 3 * m, sup.longitudinal_N_m)
             if sup.vertical:
                 fixed.append(o + 3 * m + 1)
-    K = sp.csr_matrix((vals, (rows, cols)), shape=(n_dof, n_dof))
+    K = (sp.csr_matrix((vals, (rows, cols)), shape=(n_dof, n_dof))
+         + sp.block_diag([_rail_bars(x, tb.rail_EA_N), sp.csr_matrix((n_dof - n, n_dof - n))]))
+    K = K.tocsr()
     # deck top under each rail node on a deck: u - e theta
     tr, tc, tv = [], [], []
     for k, d in enumerate(tb.decks):
@@ -334,25 +356,8 @@ def _mesh(tb: TrackBridge) -> _Mesh:
             tc += [o, o + 2]
             tv += [1.0, -d.rail_arm_m]
     top = sp.csr_matrix((tv, (tr, tc)), shape=(n, n_dof))
-    # springs: each half element of track holds its rail node to what lies under that
-    # half (a deck end node has one spring to the deck and one to the embankment)
-    s_node, s_len, s_deck = [], [], []
-    for e in range(n - 1):
-        xm = 0.5 * (x[e] + x[e + 1])
-        dk = next((k for k, d in enumerate(tb.decks) if d.x0_m - 1e-9 <= xm <= d.x1_m + 1e-9), -1)
-        for i in (e, e + 1):
-            s_node.append(i)
-            s_len.append(0.5 * dx[e])
-            s_deck.append(dk)
-    s_node, s_len, s_deck = np.array(s_node), np.array(s_len), np.array(s_deck)
-    # merge the two halves at a node that hold it to the same thing
-    key = s_node * (len(tb.decks) + 1) + (s_deck + 1)
-    uniq, inv = np.unique(key, return_inverse=True)
-    L = np.zeros(uniq.size)
-    np.add.at(L, inv, s_len)
-    node = uniq // (len(tb.decks) + 1)
-    deck = uniq % (len(tb.decks) + 1) - 1
-    ns = uniq.size
+    node, L, deck = _springs_of(x, [(d.x0_m, d.x1_m) for d in tb.decks])
+    ns = node.size
     Dr, Dc, Dv = list(range(ns)), list(node), [1.0] * ns
     top_c = top.tocsr()
     for j in range(ns):
@@ -373,15 +378,17 @@ class TrackBridgeInteraction:
 
     def __init__(self, tb: TrackBridge):
         self.tb = tb
-        self.mesh = _mesh(tb)
-        m = self.mesh
+        self._setup(_mesh(tb), tb.rail_EA_N, tb.rail_alpha_1_degC, tb.deck_resistance,
+                    tb.embankment_resistance)
+
+    def _setup(self, mesh: _Mesh, rail_EA_N: float, rail_alpha: float,
+               deck: TrackResistance, embankment: TrackResistance) -> None:
+        self.mesh = m = mesh
+        self.rail_EA_N, self.rail_alpha = float(rail_EA_N), float(rail_alpha)
         on_deck = m.s_deck >= 0
-        res_u = np.where(on_deck, tb.deck_resistance.unloaded_N_m,
-                         tb.embankment_resistance.unloaded_N_m)
-        res_l = np.where(on_deck, tb.deck_resistance.loaded_N_m,
-                         tb.embankment_resistance.loaded_N_m)
-        u0 = np.where(on_deck, tb.deck_resistance.elastic_limit_m,
-                      tb.embankment_resistance.elastic_limit_m)
+        res_u = np.where(on_deck, deck.unloaded_N_m, embankment.unloaded_N_m)
+        res_l = np.where(on_deck, deck.loaded_N_m, embankment.loaded_N_m)
+        u0 = np.where(on_deck, deck.elastic_limit_m, embankment.elastic_limit_m)
         self.R = res_u * m.s_len                         # plateau (N) per spring
         self.k = self.R / u0                             # elastic slope (N/m)
         self.R_extra = (res_l - res_u) * m.s_len
@@ -390,6 +397,31 @@ class TrackBridgeInteraction:
         free[m.fixed] = False
         self.free = np.flatnonzero(free)
         self.D = m.D                 # spring elongations (rail minus deck top or ground)
+
+    def _rail_loads(self, ld, f: np.ndarray) -> None:
+        """The rails' part of the load vector: their temperature (the fixed far ends
+        take it) and braking over the train."""
+        x = self.mesh.x
+        Nr = self.rail_EA_N * self.rail_alpha * ld.rail_dT
+        f[0] -= Nr
+        f[x.size - 1] += Nr
+        if ld.train_m is not None and ld.braking:
+            f[:x.size] += ld.braking * _overlap(x, *ld.train_m)
+
+    def _rail_result(self, st: InteractionState):
+        """Rail forces (interaction part), spring forces on the rail and slipping, per
+        element and node."""
+        m = self.mesh
+        delta = self.D @ st.u
+        fs, _, _, _, sl = self._springs(delta, st.slip, st.slip_extra, st.loaded)
+        n = m.x.size
+        on_rail = np.zeros(n)
+        np.add.at(on_rail, m.s_node, -fs)
+        slipping = np.zeros(n, bool)
+        np.logical_or.at(slipping, m.s_node, sl)
+        ur = st.u[:n]
+        N = self.rail_EA_N * (np.diff(ur) / np.diff(m.x) - self.rail_alpha * st.rail_dT)
+        return fs, N, ur, on_rail, slipping
 
     # -------------------------------------------------------------- loads
     def _load_vector(self, ld: StageLoads | InteractionState) -> np.ndarray:
@@ -402,16 +434,10 @@ class TrackBridgeInteraction:
             N = d.EA_N * d.alpha_1_degC * ld.deck_dT
             f[o] -= N
             f[o + 3 * (on.size - 1)] += N
-        # rail temperature: the same in the rail bar (fixed far ends take it)
-        Nr = tb.rail_EA_N * tb.rail_alpha_1_degC * ld.rail_dT
-        f[0] -= Nr
-        f[m.x.size - 1] += Nr
-        if ld.train_m is not None and (ld.vertical or ld.braking):
+        self._rail_loads(ld, f)
+        if ld.train_m is not None and ld.vertical:
             a, b = ld.train_m
             x = m.x
-            # braking on the rails: nodal shares of q over [a, b]
-            w = _overlap(x, a, b)
-            f[:x.size] += ld.braking * w
             # vertical load on the decks: consistent beam loads of q over [a, b]
             for k, d in enumerate(tb.decks):
                 on, o = m.deck_nodes[k], m.deck_dof0[k]
@@ -471,16 +497,7 @@ class TrackBridgeInteraction:
 
     def result(self, st: InteractionState) -> InteractionResult:
         m, tb = self.mesh, self.tb
-        delta = self.D @ st.u
-        fs, _, _, _, sl = self._springs(delta, st.slip, st.slip_extra, st.loaded)
-        n = m.x.size
-        on_rail = np.zeros(n)
-        np.add.at(on_rail, m.s_node, -fs)
-        slipping = np.zeros(n, bool)
-        np.logical_or.at(slipping, m.s_node, sl)
-        ur = st.u[:n]
-        eps = np.diff(ur) / np.diff(m.x)
-        N = tb.rail_EA_N * (eps - tb.rail_alpha_1_degC * st.rail_dT)
+        _, N, ur, on_rail, slipping = self._rail_result(st)
         top = m.top @ st.u
         top[m.deck_of < 0] = np.nan
         deck_disp, support = [], []
@@ -495,6 +512,117 @@ class TrackBridgeInteraction:
             support.append(np.array(forces))
         return InteractionResult(m.x.copy(), 0.5 * (m.x[1:] + m.x[:-1]), N, ur.copy(), on_rail,
                                  slipping, top, deck_disp, support)
+
+
+class FrameInteraction(TrackBridgeInteraction):
+    """The rails over one of the toolkit's FE bridges (a :class:`~ttb_env.bridge.model.
+    FrameModel`), with its deck, piers, bearings, foundations and joints as built.
+
+    The FE frame's free dofs join the rails' in one sparse system: each spring on the
+    deck holds its rail node to the deck line's longitudinal displacement at the rail
+    level (rigidly offset by ``rail_offset_m`` from the deck axis), so the piers'
+    longitudinal stiffness and the deck's bending are the frame's own, and the stage's
+    structural loads (the deck temperature with each element's own expansion
+    coefficient, the train's vertical load) are the FE frame's load vectors.
+    ``joints_m``: positions where the deck line is discontinuous (an approach span's
+    end on its pier): the rail there holds each side separately.
+    :meth:`frame_displacement` gives the FE frame's free dofs in a state (pier tops,
+    bearings).
+    """
+
+    def __init__(self, fe, *, length_m: float, rail_offset_m=(0.0, 0.0, 0.0),
+                 joints_m=(), rail_EA_N: float, rail_alpha_1_degC: float,
+                 deck_resistance: TrackResistance, embankment_resistance: TrackResistance,
+                 embankment_m: float = 300.0, element_m: float = 1.0, deck_line: str = "deck"):
+        if not (length_m > 0 and element_m > 0 and embankment_m > 0 and rail_EA_N > 0):
+            raise ValueError("FrameInteraction: length_m, element_m, embankment_m and "
+                             "rail_EA_N must be > 0")
+        self.fe, self.deck_line = fe, deck_line
+        self.rail_offset = np.asarray(rail_offset_m, float)
+        cuts = sorted({0.0, float(length_m), *(float(j) for j in joints_m
+                                               if 0 < j < length_m)})
+        pts = [-embankment_m]
+        for lo, hi in zip([-embankment_m, *cuts], [*cuts, length_m + embankment_m]):
+            pts += list(_grid(lo, hi, element_m)[1:])
+        x = np.array(pts)
+        n = x.size
+        node, L, part = _springs_of(x, list(zip(cuts[:-1], cuts[1:])))
+        on = np.flatnonzero(part >= 0)
+        # each deck spring's rail-level longitudinal displacement, on its side of a joint
+        eps = 1e-6
+        rows = []
+        for j in on:
+            lo, hi = cuts[part[j]], cuts[part[j] + 1]
+            xs = float(np.clip(x[node[j]], lo + eps, hi - eps))
+            rows.append(fe.point_matrix(deck_line, xs, self.rail_offset)[0])
+        T = sp.vstack(rows).tocsr()
+        n_f = fe.n_dof
+        K = sp.block_diag([_rail_bars(x, rail_EA_N), sp.csr_matrix(fe.K)]).tocsr()
+        ns_all = node.size
+        B = sp.csr_matrix((np.ones(ns_all), (np.arange(ns_all), node)), shape=(ns_all, n))
+        sel = sp.csr_matrix((np.ones(on.size), (on, np.arange(on.size))), shape=(ns_all, on.size))
+        D = sp.hstack([B, -(sel @ T)]).tocsr()
+        deck_of = np.full(n, -1)
+        deck_of[node[on]] = part[on]
+        self._on, self._T = on, T
+        self._unit_dT = None
+        mesh = _Mesh(x, deck_of, [], [], n + n_f, np.array([0, n - 1]), K,
+                     sp.csr_matrix((n, n + n_f)), node, L, part, D)
+        self._setup(mesh, rail_EA_N, rail_alpha_1_degC, deck_resistance, embankment_resistance)
+
+    def _frame_load(self, ld) -> np.ndarray:
+        """The FE frame's load vector of the stage totals (free dofs)."""
+        fe = self.fe
+        F = np.zeros(fe.n_dof)
+        if ld.deck_dT:
+            if self._unit_dT is None:
+                from ..events.thermal import thermal_load_vector
+                self._unit_dT = thermal_load_vector(fe, {"deck": (1.0, 0.0)})
+            F += ld.deck_dT * self._unit_dT
+        if ld.train_m is not None and ld.vertical:
+            a, b = ld.train_m
+            lo, hi = max(a, 0.0), min(b, float(self.mesh.x[self.mesh.s_node[self._on]].max()))
+            if hi > lo:
+                # the line load at the rail level: 3-point Gauss over pieces of 0.25 m
+                # at most (exact for the elements' cubic shapes within a piece)
+                k = max(1, int(math.ceil((hi - lo) / 0.25)))
+                dx = (hi - lo) / k
+                g, w = np.polynomial.legendre.leggauss(3)
+                for x0 in lo + dx * np.arange(k):
+                    for gi, wi in zip(g, w):
+                        xm = x0 + 0.5 * dx * (gi + 1.0)
+                        P = fe.point_matrix(self.deck_line, float(xm), self.rail_offset)
+                        F -= ld.vertical * 0.5 * dx * wi * np.asarray(P[2].todense()).ravel()
+        return F
+
+    def _load_vector(self, ld) -> np.ndarray:
+        m = self.mesh
+        f = np.zeros(m.n_dof)
+        self._rail_loads(ld, f)
+        f[m.x.size:] = self._frame_load(ld)
+        return f
+
+    def frame_displacement(self, st: InteractionState) -> np.ndarray:
+        """The FE frame's free-dof displacements in ``st``."""
+        return st.u[self.mesh.x.size:]
+
+    def result(self, st: InteractionState) -> InteractionResult:
+        m = self.mesh
+        _, N, ur, on_rail, slipping = self._rail_result(st)
+        top = np.full(m.x.size, np.nan)
+        top[m.s_node[self._on]] = self._T @ self.frame_displacement(st)
+        return InteractionResult(m.x.copy(), 0.5 * (m.x[1:] + m.x[:-1]), N, ur.copy(), on_rail,
+                                 slipping, top, [], [])
+
+
+def _rail_bars(x: np.ndarray, EA: float) -> sp.csr_matrix:
+    """Stiffness of the rail as linear bars between the nodes ``x``."""
+    k = EA / np.diff(x)
+    n = x.size
+    main = np.zeros(n)
+    main[:-1] += k
+    main[1:] += k
+    return sp.diags([main, -k, -k], [0, -1, 1], format="csr")
 
 
 class _NotConverged(Exception):
