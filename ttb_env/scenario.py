@@ -166,6 +166,37 @@ class HollowPierSpec:
 
 
 @dataclass(frozen=True)
+class DoubleWallPierSpec:
+    """Combined double thin-walled pier (case E): a rectangular hollow lower part whose
+    longitudinal length at its base is ``bridge.pier_bottom_length_m`` (``w``), tapering
+    upwards, then a stiff cap from which two solid thin walls rise to the girder, where
+    they join it monolithically ``wall_spacing_m`` apart."""
+
+    width_lateral_m: float = spec(9.0, lo=0, lo_open=True, hi=40.0, unit="m",
+                                  doc="outer width across the bridge (lower part and walls)")
+    lower_height_m: float = spec(50.0, lo=0, lo_open=True, unit="m",
+                                 doc="height of the hollow lower part, from its base")
+    lower_wall_m: float = spec(0.8, lo=0, lo_open=True, hi=10.0, unit="m",
+                               doc="wall thickness of the hollow lower part")
+    taper_longitudinal: float = spec(0.02, lo=0.0, hi=0.2, unit="m/m",
+                                     doc="shrink of the lower part's longitudinal length per "
+                                         "face per metre up from its base")
+    cap_depth_m: float = spec(4.0, lo=0, lo_open=True, hi=20.0, unit="m",
+                              doc="depth of the cap between the lower part and the walls")
+    wall_thickness_m: float = spec(1.8, lo=0, lo_open=True, hi=10.0, unit="m",
+                                   doc="longitudinal thickness of each thin wall")
+    wall_spacing_m: float = spec(8.0, lo=0, lo_open=True, hi=40.0, unit="m",
+                                 doc="centre-to-centre distance of the two walls")
+    E_Pa: float = spec(3.45e10, lo=0, lo_open=True, unit="Pa", doc="Young's modulus")
+    nu: float = spec(0.2, lo=0.0, hi=0.5, unit="-", doc="Poisson's ratio")
+    rho_kg_m3: float = spec(2600.0, lo=0, lo_open=True, unit="kg/m3", doc="density")
+    alpha_T_1_degC: float = spec(1.0e-5, lo=0.0, hi=1e-3, unit="1/degC",
+                                 doc="thermal expansion coefficient")
+    element_length_m: float = spec(4.0, lo=0, lo_open=True, hi=100.0, unit="m",
+                                   doc="target finite-element length")
+
+
+@dataclass(frozen=True)
 class RigidFrameSpec:
     """Continuous rigid frame (``bridge.type = 'rigid_frame'``): a variable-depth box
     girder between two transition supports, monolithic with the frame piers, and simply
@@ -180,7 +211,13 @@ class RigidFrameSpec:
                                          doc="longitudinal restraint of the girder ends on "
                                              "their transition piers")
     box: BoxGirderSpec = spec(factory=BoxGirderSpec, doc="variable-depth box girder")
+    main_pier_type: str = spec("hollow", choices=("hollow", "double_wall"),
+                               doc="frame piers: round-ended hollow (main_pier) or combined "
+                                   "double thin-walled (double_wall, case E)")
     main_pier: HollowPierSpec = spec(factory=HollowPierSpec, doc="section of the frame piers")
+    double_wall: DoubleWallPierSpec = spec(factory=DoubleWallPierSpec,
+                                           doc="the frame piers when main_pier_type = "
+                                               "'double_wall'")
     approach_pier: HollowPierSpec = spec(factory=HollowPierSpec,
                                          doc="section of every other pier")
 
@@ -306,6 +343,10 @@ class BridgeSpec:
                                            "the pier-height thermal rule only")
     fixed_end: str = spec("start", choices=("start", "end", "both", "none"),
                           doc="abutment(s) that restrain the deck longitudinally")
+    pier_bottom_length_m: float = spec(0.0, lo=0.0, hi=60.0, unit="m",
+                                       doc="longitudinal length w of the double thin-walled "
+                                           "frame piers at their base (rigid_frame."
+                                           "main_pier_type = 'double_wall'; 0 otherwise)")
     mass: str = spec("consistent", choices=("consistent", "lumped"), doc="mass matrix")
     deck: SectionSpec = spec(factory=SectionSpec, doc="deck girder")
     pier: SectionSpec = spec(factory=SectionSpec, doc="piers (foundation to bearing)")
@@ -775,6 +816,12 @@ def _check_consistency(s: Scenario) -> None:
         if e.height_m > heights[e.pier - 1]:
             raise ScenarioError(f"event.height_m = {e.height_m}: must be within the pier, "
                                 f"0 to {heights[e.pier - 1]:g} m above its base")
+        rf = b.rigid_frame
+        if (b.type == "rigid_frame" and rf.main_pier_type == "double_wall"
+                and e.pier in rf.frame_piers and e.height_m > rf.double_wall.lower_height_m):
+            raise ScenarioError(f"event.height_m = {e.height_m}: a vessel hits a double "
+                                f"thin-walled pier on its hollow lower part, 0 to "
+                                f"{rf.double_wall.lower_height_m:g} m above its base")
         from .events.impact import shape_problems
         for shape in ("barge", "bulb"):
             problems = shape_problems(shape, dataclasses.asdict(getattr(e, shape)))
@@ -841,6 +888,13 @@ def _check_consistency(s: Scenario) -> None:
             if sn.z_m > heights[sn.pier - 1]:
                 raise ScenarioError(f"{key}.z_m = {sn.z_m}: must be within the pier, 0 to "
                                     f"{heights[sn.pier - 1]:g} m")
+            rf = b.rigid_frame
+            if (b.type == "rigid_frame" and rf.main_pier_type == "double_wall"
+                    and sn.pier in rf.frame_piers and sn.z_m > rf.double_wall.lower_height_m):
+                raise ScenarioError(f"{key}.z_m = {sn.z_m}: on a double thin-walled pier a "
+                                    f"sensor sits on its hollow lower part, 0 to "
+                                    f"{rf.double_wall.lower_height_m:g} m (the girder's "
+                                    f"displacement over the pier is the deck's)")
 
 
 def _check_rigid_frame(b: BridgeSpec, n_piers: int) -> None:
@@ -872,6 +926,31 @@ def _check_rigid_frame(b: BridgeSpec, n_piers: int) -> None:
         if 2 * p.wall_m >= min(p.width_lateral_m, p.width_longitudinal_m):
             raise ScenarioError(f"bridge.rigid_frame.{name}.wall_m = {p.wall_m}: must be less "
                                 f"than half the smaller outer width")
+    dw, w = rf.double_wall, b.pier_bottom_length_m
+    if rf.main_pier_type == "double_wall":
+        key = "bridge.rigid_frame.double_wall"
+        if w <= 0:
+            raise ScenarioError("bridge.pier_bottom_length_m = 0: a double thin-walled pier "
+                                "needs its bottom length w (m)")
+        top = w - 2 * dw.taper_longitudinal * dw.lower_height_m
+        if top <= 2 * dw.lower_wall_m or 2 * dw.lower_wall_m >= dw.width_lateral_m:
+            raise ScenarioError(f"bridge.pier_bottom_length_m = {w:g}: the hollow lower part "
+                                f"({key}.lower_wall_m = {dw.lower_wall_m:g}, taper "
+                                f"{dw.taper_longitudinal:g} over {dw.lower_height_m:g} m) "
+                                f"leaves no hollow at its top ({top:.2f} m long)")
+        if dw.wall_spacing_m + dw.wall_thickness_m > top + 1e-9:
+            raise ScenarioError(f"{key}.wall_spacing_m = {dw.wall_spacing_m:g}: the walls "
+                                f"({dw.wall_thickness_m:g} m thick) must stand on the lower "
+                                f"part's top, {top:.2f} m long")
+        for k in rf.frame_piers:
+            h = b.pier_heights[k - 1]
+            if dw.lower_height_m + dw.cap_depth_m >= h:
+                raise ScenarioError(f"{key}.lower_height_m = {dw.lower_height_m:g}: with the "
+                                    f"{dw.cap_depth_m:g} m cap it leaves no wall below the "
+                                    f"girder on pier {k} ({h:g} m high)")
+    elif w:
+        raise ScenarioError(f"bridge.pier_bottom_length_m = {w:g}: only for "
+                            "bridge.rigid_frame.main_pier_type = 'double_wall'")
 
 
 def _check_cable_stayed(b: BridgeSpec, n_piers: int) -> None:

@@ -68,3 +68,29 @@ def round_ended_hollow(width_lateral: float, width_longitudinal: float,
     J = 4 * (math.pi * r**2 + 2 * r * s)**2 * wall / (2 * math.pi * r + 2 * s)
     Iv, Il = (i_long, i_short) if long_axis_x else (i_short, i_long)
     return SectionConstants(A, Iv, Il, J, 0.0)
+
+
+def rectangular_hollow(width_lateral: float, length_longitudinal: float,
+                       wall: float) -> SectionConstants:
+    """Rectangular hollow pier of outer sizes ``width_lateral`` x ``length_longitudinal``
+    and wall ``wall`` (centre-line model). ``I_vertical`` is for bending in the
+    longitudinal (x-z) plane, as for the schema's piers."""
+    b, d = width_lateral - wall, length_longitudinal - wall      # centre-line sizes
+    if b <= 0 or d <= 0:
+        raise ValueError(f"rectangular hollow pier: wall {wall} m fills the section")
+    A = 2 * wall * (b + d)
+    i_long = wall * d**3 / 6 + b * wall * d**2 / 2
+    i_lat = wall * b**3 / 6 + d * wall * b**2 / 2
+    J = 2 * wall * b**2 * d**2 / (b + d)
+    return SectionConstants(A, i_long, i_lat, J, 0.0)
+
+
+def solid_rectangle(width_lateral: float, length_longitudinal: float) -> SectionConstants:
+    """Solid rectangular wall: ``I_vertical`` for bending in the longitudinal plane; the
+    torsion constant of a rectangle (Roark: ``a b^3 (1/3 - 0.21 (b/a) (1 - b^4 / (12
+    a^4)))``, ``b`` the shorter side)."""
+    a, t = max(width_lateral, length_longitudinal), min(width_lateral, length_longitudinal)
+    J = a * t**3 * (1.0 / 3.0 - 0.21 * (t / a) * (1.0 - t**4 / (12.0 * a**4)))
+    return SectionConstants(width_lateral * length_longitudinal,
+                            width_lateral * length_longitudinal**3 / 12,
+                            length_longitudinal * width_lateral**3 / 12, J, 0.0)

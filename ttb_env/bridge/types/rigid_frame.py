@@ -16,7 +16,11 @@ Along the line (support 0 and the last are abutments, ``bridge.spans_m`` between
   arrangement);
 - **piers**: round-ended hollow sections (``main_pier`` for the frame piers,
   ``approach_pier`` for the others), tapered downwards, on pile-cap springs
-  (``bridge.foundation``); pier ``k`` is ``bridge.pier_heights_m[k-1]`` high.
+  (``bridge.foundation``); pier ``k`` is ``bridge.pier_heights_m[k-1]`` high;
+- or, with ``main_pier_type = 'double_wall'`` (case E), **combined double thin-walled**
+  frame piers (:func:`add_double_wall_pier`): a rectangular hollow lower part of bottom
+  length ``bridge.pier_bottom_length_m``, a cap, and two solid walls monolithic with the
+  girder ``wall_spacing_m`` apart.
 """
 from __future__ import annotations
 
@@ -25,14 +29,15 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..builders import DECK, Z, assemble, hold_abutments, key, mesh_line, section_from_spec
+from ..builders import DECK, X, Z, assemble, hold_abutments, key, mesh_line, pier_line, section_from_spec
 from ..model import BeamSection, FrameBuilder, FrameModel
-from ..sections import box_girder, round_ended_hollow
+from ..sections import (SectionConstants, box_girder, rectangular_hollow, round_ended_hollow,
+                        solid_rectangle)
 from . import register
 from .girder import add_pier
 
 if TYPE_CHECKING:
-    from ...scenario import BridgeSpec, HollowPierSpec
+    from ...scenario import BridgeSpec, DoubleWallPierSpec, HollowPierSpec
 
 
 def box_depth(spec: BridgeSpec, x: float) -> float:
@@ -81,6 +86,73 @@ def pier_section(p: HollowPierSpec, depth_below_top: float) -> BeamSection:
                        Iz=c.I_lateral, J=c.J, rho=p.rho_kg_m3, alpha_T=p.alpha_T_1_degC)
 
 
+def _section(c: SectionConstants, E: float, nu: float, rho: float, alpha: float) -> BeamSection:
+    return BeamSection(E=E, G=E / (2 * (1 + nu)), A=c.A, Iy=c.I_vertical, Iz=c.I_lateral,
+                       J=c.J, rho=rho, alpha_T=alpha)
+
+
+def wall_positions(spec: BridgeSpec) -> list[float]:
+    """Where the thin walls of the double-walled frame piers meet the girder (m)."""
+    rf = spec.rigid_frame
+    if rf.main_pier_type != "double_wall":
+        return []
+    half = 0.5 * rf.double_wall.wall_spacing_m
+    return [spec.support_x_m[k] + d for k in rf.frame_piers for d in (-half, half)]
+
+
+def add_double_wall_pier(fb: FrameBuilder, spec: BridgeSpec, k: int, xp: float,
+                         girder_nodes: dict[float, int], points=()) -> int:
+    """Frame pier ``k`` as a combined double thin-walled pier (``rigid_frame.
+    double_wall``), from its foundation spring to the girder:
+
+    - the **lower part**, a rectangular hollow section whose longitudinal length shrinks
+      from ``w = bridge.pier_bottom_length_m`` at its base by ``taper_longitudinal`` per
+      face per metre, up to ``lower_height_m``;
+    - the **cap**, a solid block ``cap_depth_m`` deep over the lower part's top
+      (ASSUMED: modelled as a vertical stub to the cap's mid-depth and a horizontal beam
+      there to the two walls, both of its solid section);
+    - two **walls**, solid ``wall_thickness_m`` x ``width_lateral_m``, from the cap's top
+      to the girder, monolithic with it at ``xp -+ wall_spacing_m / 2``.
+
+    ``pier{k}_top`` names the girder node over the pier, ``pier{k}_base`` the base."""
+    from .girder import add_pier
+
+    dw = spec.rigid_frame.double_wall
+    w = spec.pier_bottom_length_m
+    E, nu, rho, al = dw.E_Pa, dw.nu, dw.rho_kg_m3, dw.alpha_T_1_degC
+    base_z = spec.pier_base_z(k)
+    z1 = base_z + dw.lower_height_m
+    top_len = w - 2 * dw.taper_longitudinal * dw.lower_height_m
+
+    def lower(s: float) -> BeamSection:
+        return _section(rectangular_hollow(dw.width_lateral_m,
+                                           w - 2 * dw.taper_longitudinal * s, dw.lower_wall_m),
+                        E, nu, rho, al)
+
+    pts = [p for p in points if p < dw.lower_height_m]
+    low_top = add_pier(fb, spec, k, xp, lower, dw.element_length_m, pts, top_z=z1)
+    base = fb.named_nodes[f"pier{k}_base"]
+    zc, zt = z1 + 0.5 * dw.cap_depth_m, z1 + dw.cap_depth_m
+    stub = _section(solid_rectangle(dw.width_lateral_m, top_len), E, nu, rho, al)
+    beam = _section(solid_rectangle(dw.width_lateral_m, dw.cap_depth_m), E, nu, rho, al)
+    wall = _section(solid_rectangle(dw.width_lateral_m, dw.wall_thickness_m), E, nu, rho, al)
+    name = pier_line(k)
+    centre = fb.add_line(f"{name}_cap", (xp, 0.0, z1), (xp, 0.0, zc), 1, stub, X,
+                         start_node=low_top)[-1]
+    half = 0.5 * dw.wall_spacing_m
+    for j, d in enumerate((-half, half), 1):
+        end = fb.add_line(f"{name}_cap", (xp, 0.0, zc), (xp + d, 0.0, zc), 1, beam, Z,
+                          start_node=centre)[-1]
+        foot = fb.add_line(f"{name}_cap", (xp + d, 0.0, zc), (xp + d, 0.0, zt), 1, stub, X,
+                           start_node=end)[-1]
+        mesh_line(fb, f"{name}_wall{j}", (xp + d, 0.0, zt), (xp + d, 0.0, spec.deck_z_m), (),
+                  dw.element_length_m, lambda s: wall, X, start_node=foot,
+                  end_node=girder_nodes[key(xp + d)])
+    fb.named_nodes[f"pier{k}_base"] = base
+    fb.named_nodes[f"pier{k}_top"] = girder_nodes[key(xp)]
+    return girder_nodes[key(xp)]
+
+
 @register("rigid_frame")
 def build(spec: BridgeSpec, pier_points: dict[int, list[float]],
           deck_points: Iterable[float]) -> FrameModel:
@@ -95,7 +167,8 @@ def build(spec: BridgeSpec, pier_points: dict[int, list[float]],
     i = 0
     while i < len(xs) - 1:
         j = z if i == a else i + 1
-        pts = [x - xs[i] for x in (*xs[i:j + 1], *deck_points) if xs[i] <= x <= xs[j]]
+        pts = [x - xs[i] for x in (*xs[i:j + 1], *deck_points, *wall_positions(spec))
+               if xs[i] <= x <= xs[j]]
         if i == a:
             nodes = mesh_line(fb, DECK, (xs[i], 0.0, spec.deck_z_m), (xs[j], 0.0, spec.deck_z_m),
                               pts, rf.box.element_length_m,
@@ -116,8 +189,11 @@ def build(spec: BridgeSpec, pier_points: dict[int, list[float]],
         section = (lambda s, p=p, h=h: pier_section(p, h - s))
         pts = pier_points.get(k, [])
         if k in rf.frame_piers:
-            girder = next(seg for seg in segments if seg[0] < k < seg[1])[2][key(xs[k])]
-            add_pier(fb, spec, k, xs[k], section, p.element_length_m, pts, top_node=girder)
+            nodes_k = next(seg for seg in segments if seg[0] < k < seg[1])[2]
+            if rf.main_pier_type == "double_wall":
+                add_double_wall_pier(fb, spec, k, xs[k], nodes_k, pts)
+                continue
+            add_pier(fb, spec, k, xs[k], section, p.element_length_m, pts, top_node=nodes_k[key(xs[k])])
             continue
         top = add_pier(fb, spec, k, xs[k], section, p.element_length_m, pts)
         for s0, s1, nodes in segments:
