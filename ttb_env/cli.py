@@ -403,6 +403,17 @@ def _run_train(args, scen, run) -> int:
     for name, v in s["bridge"]["sensors"].items():
         d = v["peak_disp_m"]
         print(f"  {name:>24}: peak disp y/z = {d['y']*1e3:.3f} / {d['z']*1e3:.3f} mm")
+    rc = s.get("rail_check")
+    if rc:
+        st, d = rc["stress_MPa"], rc["pier_top_displacement_mm"]
+        parts = ", ".join(f"{k} {st[k]:.1f}" if st[k] is not None else f"{k} not computed"
+                          for k in ("dynamic", "thermal", "interaction", "braking", "additional"))
+        print(f"  rail stress ({st['grade']}): {parts}; total {st['total']:.1f} MPa against "
+              f"{st['allowable']:.1f}  {'ok' if st['ok'] else 'EXCEEDED'} (without what is "
+              "not computed: see rail_check.not_included in --json)")
+        if d["max"] is not None:
+            print(f"  pier-top longitudinal displacement: {d['max']:.1f} mm at pier {d['pier']} "
+                  f"against {d['limit']:g} mm  {'ok' if d['ok'] else 'EXCEEDED'}")
     return 0
 
 

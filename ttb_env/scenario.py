@@ -661,6 +661,47 @@ class EventSpec:
 
 
 @dataclass(frozen=True)
+class RailCheckSpec:
+    """The rail stress check of continuous welded rail on the bridge (TB 10015-2012, as in
+    case E; ``ttb_env.safety.rail_check``): the track-bridge interaction on the FE frame
+    under the deck temperature and the train's braking and vertical load, the free rail's
+    thermal stress, and the dynamic bending stress from the run's wheel loads."""
+
+    enabled: bool = spec(False, doc="compute the rail check after a train run")
+    rail: str = spec("CHN60", choices=("CHN60", "60E1"), doc="rail section")
+    grade: str = spec("U75V", choices=("U71Mn", "U71MnG", "U75V", "U75VG", "U76CrRE",
+                                       "U77MnCr", "U78CrV"), doc="rail steel grade")
+    rail_max_degC: float = spec(63.0, lo=-60.0, hi=90.0, unit="degC",
+                                doc="maximum rail temperature (case E: 63)")
+    rail_min_degC: float = spec(-1.8, lo=-60.0, hi=90.0, unit="degC",
+                                doc="minimum rail temperature (case E: -1.8)")
+    locking_degC: float = spec(31.0, lo=-60.0, hi=90.0, unit="degC",
+                               doc="rail locking temperature (case E: 31)")
+    deck_delta_T_degC: float = spec(30.0, lo=-60.0, hi=60.0, unit="degC",
+                                    doc="deck temperature change (TB 10015-2012: 30 "
+                                        "ballastless concrete, 15 ballasted, 25 steel)")
+    fastener_resistance_kN: float = spec(7.0, lo=0, lo_open=True, hi=100.0, unit="kN",
+                                         doc="longitudinal resistance per fastener (rail seat)")
+    fastener_spacing_m: float = spec(0.595, lo=0.1, hi=2.0, unit="m", doc="fastener spacing")
+    fastener_elastic_limit_mm: float = spec(0.5, lo=0, lo_open=True, hi=10.0, unit="mm",
+                                            doc="slip at which the fastener's resistance is "
+                                                "reached")
+    embankment: str = spec("uic_ballasted", choices=("uic_ballasted", "fasteners"),
+                           doc="resistance off the bridge: UIC 774-3 ballast (20 / 60 kN/m "
+                               "at 2 mm) or the same fasteners")
+    braking: str = spec("train", choices=("train", "en1991"),
+                        doc="braking: adhesion x the train's weight, or EN 1991-2's 20 kN/m")
+    adhesion: float = spec(0.25, lo=0, lo_open=True, hi=1.0, unit="-",
+                           doc="braking adhesion coefficient (case E: 0.25)")
+    train_positions: int = spec(12, lo=1, hi=200, doc="positions of the braking train")
+    pier_top_limit_mm: float = spec(31.6, lo=0, lo_open=True, hi=1000.0, unit="mm",
+                                    doc="limit of the pier-top longitudinal displacement")
+    embankment_m: float = spec(300.0, lo=50.0, hi=2000.0, unit="m",
+                               doc="embankment modelled each side")
+    element_m: float = spec(1.0, lo=0.1, hi=10.0, unit="m", doc="rail element length")
+
+
+@dataclass(frozen=True)
 class SolverSpec:
     kind: str = spec("reduced", choices=("reduced", "full"), doc="structure operator")
     dt_s: float = spec(0.002, lo=0, lo_open=True, hi=0.1, unit="s", doc="time step")
@@ -697,6 +738,7 @@ class Scenario:
     train: TrainSpec = spec(factory=TrainSpec)
     contact: ContactSpec = spec(factory=ContactSpec)
     safety: SafetySpec = spec(factory=SafetySpec)
+    rail_check: RailCheckSpec = spec(factory=RailCheckSpec)
     event: EventSpec = spec(factory=EventSpec)
     solver: SolverSpec = spec(factory=SolverSpec)
     sensors: list[SensorSpec] = spec(factory=list, doc="array of tables [[sensors]]")
@@ -787,6 +829,15 @@ def _join(prefix: str, name: str) -> str:
 def _check_consistency(s: Scenario) -> None:
     """Cross-field checks: values that are each in range but impossible together."""
     b = s.bridge
+    rc = s.rail_check
+    if rc.enabled:
+        if not rc.rail_min_degC <= rc.locking_degC <= rc.rail_max_degC:
+            raise ScenarioError(f"rail_check.locking_degC = {rc.locking_degC:g}: must lie "
+                                f"between rail_min_degC = {rc.rail_min_degC:g} and "
+                                f"rail_max_degC = {rc.rail_max_degC:g}")
+        if not s.train.enabled:
+            raise ScenarioError("rail_check.enabled = true: the check needs the train run's "
+                                "wheel loads (train.enabled = true)")
     if b.type != "simply_supported" and len(b.spans_m) < 2:
         raise ScenarioError(f"bridge.spans_m = {b.spans_m}: a {b.type} bridge needs >= 2 spans "
                             "(use bridge.type = 'simply_supported' for one)")

@@ -440,7 +440,7 @@ THERMAL_FIELDS = ("delta_T_degC", "members", "thermal_model", "pier_rule_lead_m"
 # excitation_for, the initial state or the post-processing only, so runs differing in
 # them alone can share one Model (campaigns, Gymnasium resets)
 EXCITATION_FIELDS = {
-    "": ("name", "description", "seed", "safety"),
+    "": ("name", "description", "seed", "safety", "rail_check"),
     "train": ("enabled", "speed_kmh", "start_x_m", "until"),
     "track": ("irregularity", "vertical_std_mm", "alignment_std_mm", "cross_level_std_mrad",
               "gauge_std_mm", "wavelength_min_m", "wavelength_max_m", "taper_m", "synthesis",
@@ -545,6 +545,10 @@ def run_train(s: Scenario, solver: str | None = None, progress: bool = False,
         summary["train"]["exceedances"]["derailment_coefficient"]["exceeded"] = True
     if state.t_impact is not None:
         summary["event"]["impact_time_s"] = float(state.t_impact)
+    if s.rail_check.enabled:
+        from .safety.rail_check import rail_check
+        with stage("rail check (track-bridge interaction)", progress):
+            summary["rail_check"] = rail_check(s, cb, model.train, res)
     return TrainRun(res, summary)
 
 

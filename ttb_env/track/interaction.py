@@ -566,6 +566,7 @@ class FrameInteraction(TrackBridgeInteraction):
         deck_of[node[on]] = part[on]
         self._on, self._T = on, T
         self._unit_dT = None
+        self._vertical_key, self._vertical = None, None
         mesh = _Mesh(x, deck_of, [], [], n + n_f, np.array([0, n - 1]), K,
                      sp.csr_matrix((n, n + n_f)), node, L, part, D)
         self._setup(mesh, rail_EA_N, rail_alpha_1_degC, deck_resistance, embankment_resistance)
@@ -580,19 +581,29 @@ class FrameInteraction(TrackBridgeInteraction):
                 self._unit_dT = thermal_load_vector(fe, {"deck": (1.0, 0.0)})
             F += ld.deck_dT * self._unit_dT
         if ld.train_m is not None and ld.vertical:
-            a, b = ld.train_m
-            lo, hi = max(a, 0.0), min(b, float(self.mesh.x[self.mesh.s_node[self._on]].max()))
-            if hi > lo:
-                # the line load at the rail level: 3-point Gauss over pieces of 0.25 m
-                # at most (exact for the elements' cubic shapes within a piece)
-                k = max(1, int(math.ceil((hi - lo) / 0.25)))
-                dx = (hi - lo) / k
-                g, w = np.polynomial.legendre.leggauss(3)
-                for x0 in lo + dx * np.arange(k):
-                    for gi, wi in zip(g, w):
-                        xm = x0 + 0.5 * dx * (gi + 1.0)
-                        P = fe.point_matrix(self.deck_line, float(xm), self.rail_offset)
-                        F -= ld.vertical * 0.5 * dx * wi * np.asarray(P[2].todense()).ravel()
+            F += ld.vertical * self._unit_vertical(*ld.train_m)
+        return F
+
+    def _unit_vertical(self, a: float, b: float) -> np.ndarray:
+        """The FE load vector of 1 N/m downwards at the rail level over [a, b] (kept for
+        the last train position: every increment of a stage reuses it)."""
+        if self._vertical_key == (a, b):
+            return self._vertical
+        fe = self.fe
+        F = np.zeros(fe.n_dof)
+        lo, hi = max(a, 0.0), min(b, float(self.mesh.x[self.mesh.s_node[self._on]].max()))
+        if hi > lo:
+            # the line load at the rail level: 3-point Gauss over pieces of 0.25 m at
+            # most (exact for the elements' cubic shapes within a piece)
+            k = max(1, int(math.ceil((hi - lo) / 0.25)))
+            dx = (hi - lo) / k
+            g, w = np.polynomial.legendre.leggauss(3)
+            for x0 in lo + dx * np.arange(k):
+                for gi, wi in zip(g, w):
+                    xm = x0 + 0.5 * dx * (gi + 1.0)
+                    P = fe.point_matrix(self.deck_line, float(xm), self.rail_offset)
+                    F -= 0.5 * dx * wi * np.asarray(P[2].todense()).ravel()
+        self._vertical_key, self._vertical = (a, b), F
         return F
 
     def _load_vector(self, ld) -> np.ndarray:

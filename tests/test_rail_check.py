@@ -1,0 +1,74 @@
+"""The rail check of a train run (``rail_check`` block; ``ttb_env.safety.rail_check``) on
+case E's bundled scenario, shortened: 2 coaches, 4 train positions."""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from ttb_env.safety.rail_check import NOT_INCLUDED, deck_joints
+from ttb_env.safety.rail_stress import RAILS, rail_moment_under_wheels
+from ttb_env.scenario import ScenarioError, load
+from ttb_env.simulation import compile_bridge, run_train
+
+SHORT = ["train.n_coaches=2", "rail_check.train_positions=4"]
+
+
+@pytest.fixture(scope="module")
+def run():
+    s = load("rigid-frame-pier-stiffness", SHORT)
+    return s, run_train(s)
+
+
+def test_the_block_adds_its_components_and_says_what_it_leaves_out(run):
+    s, r = run
+    rc = r.summary["rail_check"]
+    st = rc["stress_MPa"]
+    parts = ("dynamic", "thermal", "interaction", "braking")
+    assert all(st[p] > 0 for p in parts) and st["additional"] is None
+    assert st["total"] == pytest.approx(sum(st[p] for p in parts))
+    assert st["allowable"] == pytest.approx(472 / 1.3) and st["ok"] is (st["total"] <= st["allowable"])
+    # case E's free rail: 2.478 MPa per degC over 63 / -1.8 / 31 degC (32.8 degC)
+    assert st["thermal"] == pytest.approx(RAILS["CHN60"].thermal_MPa_per_degC * 32.8)
+    assert set(rc["not_included"]) == set(NOT_INCLUDED) and rc["fastener_uplift_kN"] is None
+    d = rc["pier_top_displacement_mm"]
+    assert set(d["per_pier"]) == {"7", "8"} and d["max"] == max(d["per_pier"].values())
+    assert d["ok"] is (d["max"] <= 31.6)
+
+
+def test_the_dynamic_stress_is_the_largest_rail_moment_under_the_wheels(run):
+    # recomputed here wheel by wheel from the run's wheel loads: the moment under wheel
+    # i is sum_j Q_j eta(beta |x_i - x_j|) / (4 beta), on the wheels over the bridge
+    s, r = run
+    res = r.result
+    rail = RAILS["CHN60"]
+    EI = rail.E_Pa * rail.I_m4
+    k_f = s.track.support.pad_vertical_stiffness_MN_m * 1e6 / s.rail_check.fastener_spacing_m
+    x = res.ws_offsets
+    best = 0.0
+    for t in range(0, res.Q.shape[0], 7):
+        pos = res.head_x_m[t] + x
+        on = (pos >= 0) & (pos <= s.bridge.length_m)
+        for side in range(2):
+            M = rail_moment_under_wheels(x, res.Q[t, :, side], EI, k_f)
+            if on.any():
+                best = max(best, M[on].max())
+    got = r.summary["rail_check"]["stress_MPa"]["dynamic"] * rail.W_foot_m3 * 1e6
+    assert got >= best * (1 - 1e-12)                  # every row there, every 7th here
+    assert got == pytest.approx(best, rel=0.02)
+
+
+def test_deck_joints_are_the_approach_span_ends():
+    s = load("rigid-frame-pier-stiffness")
+    fe = compile_bridge(s, "full").fe
+    xs = s.bridge.support_x_m
+    rf = s.bridge.rigid_frame
+    a, z = rf.main_girder_supports
+    want = [xs[k] for k in range(1, len(xs) - 1) if not a < k < z]
+    np.testing.assert_allclose(deck_joints(fe), want, atol=1e-6)
+
+
+def test_bad_rail_check_input_is_refused():
+    with pytest.raises(ScenarioError, match="locking_degC"):
+        load("rigid-frame-pier-stiffness", ["rail_check.locking_degC=70.0"])
+    with pytest.raises(ScenarioError, match="train.enabled"):
+        load("rigid-frame-pier-stiffness", ["train.enabled=false"])

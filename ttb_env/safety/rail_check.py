@@ -1,0 +1,135 @@
+"""The rail check of a train run (``rail_check`` in a scenario; ``docs/case-e.md``).
+
+After the coupled run it puts together, on the scenario's FE bridge:
+
+1. the **track-bridge interaction** (:class:`~ttb_env.track.interaction.FrameInteraction`):
+   the deck temperature ``rail_check.deck_delta_T_degC`` first, then at
+   ``train_positions`` positions of the train's head across the bridge its braking
+   (``adhesion`` x its weight, or EN 1991-2's 20 kN/m) and its vertical load (its
+   weight per metre) on the thermal state. It gives the interaction stress (the
+   thermal stage's rail force), the braking stress (what the train adds to it) and
+   the pier-top longitudinal displacement (the frame piers' tops, or every pier's,
+   thermal + train);
+2. the **free rail's thermal stress** ``E alpha dT`` from the rail's extreme and
+   locking temperatures;
+3. the **dynamic bending stress** from the run's wheel loads: Hetenyi's rail moment
+   under each wheel, superposed over the train's wheels on its rail, on the track's
+   pad stiffness over the fastener spacing.
+
+Then it runs the check against ``sigma_s / 1.3``. Two items are not computed yet and are
+reported as ``None`` and listed under ``not_included``: the double thin-walled pier's
+additional stress ``sigma_a`` and the fastener uplift force.
+"""
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from .rail_stress import (RAILS, rail_moment_under_wheels, rail_stress_check,
+                          rail_temperature_change, winkler_beta)
+
+NOT_INCLUDED = {
+    "additional": "the double thin-walled pier's additional stress from eccentric train "
+                  "loads (sigma_a) is not computed yet (issue 21): the total leaves it out",
+    "fastener_uplift_kN": "the fastener uplift force needs the rail's vertical uplift, which "
+                          "the co-moving rail model does not resolve: not computed",
+}
+
+
+def deck_joints(fe, line: str = "deck") -> list[float]:
+    """Positions (m) where the deck line is discontinuous: consecutive deck elements
+    that do not share a node (an approach span's end on its pier)."""
+    beams = fe.lines[line]
+    out = []
+    for a, b in zip(beams[:-1], beams[1:]):
+        if fe.beams[a].j != fe.beams[b].i:
+            out.append(float(fe.coords[fe.beams[a].j][0]))
+    return out
+
+
+def _pier_tops(s, fe) -> dict[int, int]:
+    b = s.bridge
+    piers = (b.rigid_frame.frame_piers if b.type == "rigid_frame"
+             else range(1, len(b.pier_x_m) + 1))
+    return {k: fe.named_nodes[f"pier{k}_top"] for k in piers if f"pier{k}_top" in fe.named_nodes}
+
+
+def rail_check(s, cb, train, res) -> dict:
+    """The ``rail_check`` block of a run's summary (see the module docstring): ``s`` the
+    scenario, ``cb`` its CompiledBridge, ``train`` the Train, ``res`` the TrainResult."""
+    from ..track.interaction import (EN1991_BRAKING_N_M, FrameInteraction, StageLoads,
+                                     TrackResistance, braking_from_train, solve_stage)
+
+    t0 = time.perf_counter()
+    rc, tr = s.rail_check, s.track
+    rail = RAILS[rc.rail]
+    fasteners = TrackResistance.from_fasteners(rc.fastener_resistance_kN * 1e3,
+                                               rc.fastener_spacing_m,
+                                               rc.fastener_elastic_limit_mm * 1e-3)
+    embankment = (TrackResistance.uic_ballasted() if rc.embankment == "uic_ballasted"
+                  else fasteners)
+    fe = cb.fe
+    L = s.bridge.length_m
+    model = FrameInteraction(fe, length_m=L,
+                             rail_offset_m=(0.0, tr.lateral_offset_m, tr.rail_height_m),
+                             joints_m=deck_joints(fe), rail_EA_N=2 * rail.E_Pa * rail.area_m2,
+                             rail_alpha_1_degC=rail.alpha_1_degC, deck_resistance=fasteners,
+                             embankment_resistance=embankment, embankment_m=rc.embankment_m,
+                             element_m=rc.element_m)
+    thermal = solve_stage(model, model.initial_state(), StageLoads(deck_dT_degC=rc.deck_delta_T_degC),
+                          name=f"rail check: deck {rc.deck_delta_T_degC:+g} degC")
+    r0 = model.result(thermal)
+    q_brake, length = braking_from_train(train, rc.adhesion)
+    weight = q_brake / rc.adhesion
+    if rc.braking == "en1991":
+        q_brake = EN1991_BRAKING_N_M
+    tops = _pier_tops(s, fe)
+    rows = {k: fe.node_matrix(n)[0] for k, n in tops.items()}
+    u0 = model.frame_displacement(thermal)
+    top_disp = {k: abs(float((row @ u0)[0])) for k, row in rows.items()}
+    braking_N = 0.0
+    for head in np.linspace(L / rc.train_positions, L + length, rc.train_positions):
+        st = solve_stage(model, thermal, StageLoads(vertical_N_m=weight, braking_N_m=q_brake,
+                                                    train_m=(head - length, head)),
+                         name=f"rail check: train head at {head:.0f} m")
+        r = model.result(st)
+        braking_N = max(braking_N, float(np.abs(r.rail_force_N - r0.rail_force_N).max()))
+        u = model.frame_displacement(st)
+        for k, row in rows.items():
+            top_disp[k] = max(top_disp[k], abs(float((row @ u)[0])))
+    # the dynamic bending: the run's wheel loads, the rail on its pads
+    EI = rail.E_Pa * rail.I_m4
+    k_f = tr.support.pad_vertical_stiffness_MN_m * 1e6 / rc.fastener_spacing_m
+    x = np.asarray(res.ws_offsets, float)
+    Q = np.asarray(res.Q, float)                                   # (n_t, n_ws, 2)
+    pos = res.head_x_m[:, None] + x[None, :]
+    on = (pos >= 0.0) & (pos <= L)
+    # E[j, i]: the moment under wheel i from a unit load on wheel j (the wheels keep
+    # their spacing, so one matrix serves the whole run)
+    E = np.array([rail_moment_under_wheels(x, e, EI, k_f) for e in np.eye(x.size)])
+    moment = max(float(np.where(on, Q[:, :, side] @ E, 0.0).max()) for side in range(2))
+    check = rail_stress_check(rail=rail, grade=rc.grade, moment_Nm=moment,
+                              rail_dT_degC=rail_temperature_change(rc.rail_max_degC,
+                                                                   rc.rail_min_degC,
+                                                                   rc.locking_degC),
+                              interaction_force_N=0.5 * float(np.abs(r0.rail_force_N).max()),
+                              braking_force_N=0.5 * braking_N)
+    stress = check.to_dict()
+    stress["additional"] = None
+    worst = max(top_disp, key=top_disp.get) if top_disp else None
+    disp = {"max": 1e3 * top_disp[worst] if worst else None, "pier": worst,
+            "limit": rc.pier_top_limit_mm,
+            "per_pier": {str(k): 1e3 * v for k, v in top_disp.items()}}
+    disp["ok"] = disp["max"] is not None and disp["max"] <= rc.pier_top_limit_mm
+    return {"stress_MPa": stress, "pier_top_displacement_mm": disp, "fastener_uplift_kN": None,
+            "not_included": dict(NOT_INCLUDED),
+            "inputs": {"rail": rc.rail, "grade": rc.grade, "deck_delta_T_degC": rc.deck_delta_T_degC,
+                       "rail_delta_T_degC": rail_temperature_change(rc.rail_max_degC,
+                                                                    rc.rail_min_degC,
+                                                                    rc.locking_degC),
+                       "deck_resistance_kN_m": fasteners.unloaded_N_m / 1e3,
+                       "braking_kN_m": q_brake / 1e3, "train_weight_kN_m": weight / 1e3,
+                       "train_length_m": length, "winkler_beta_1_m": winkler_beta(EI, k_f),
+                       "max_rail_moment_kNm": moment / 1e3},
+            "run_time_s": time.perf_counter() - t0}
