@@ -8,8 +8,8 @@ After the coupled run it puts together, on the scenario's FE bridge:
    (``adhesion`` x its weight, or EN 1991-2's 20 kN/m) and its vertical load (its
    weight per metre) on the thermal state. It gives the interaction stress (the
    thermal stage's rail force), the braking stress (what the train adds to it) and
-   the pier-top longitudinal displacement (the frame piers' tops, or every pier's,
-   thermal + train);
+   the pier-top longitudinal displacement (the frame piers' tops, or every pier's:
+   thermal + train, and each part alone);
 2. the **free rail's thermal stress** ``E alpha dT`` from the rail's extreme and
    locking temperatures;
 3. the **dynamic bending stress** from the run's wheel loads: Hetenyi's rail moment
@@ -87,7 +87,9 @@ def rail_check(s, cb, train, res) -> dict:
     tops = _pier_tops(s, fe)
     rows = {k: fe.node_matrix(n)[0] for k, n in tops.items()}
     u0 = model.frame_displacement(thermal)
-    top_disp = {k: abs(float((row @ u0)[0])) for k, row in rows.items()}
+    top0 = {k: float((row @ u0)[0]) for k, row in rows.items()}
+    top_disp = {k: abs(v) for k, v in top0.items()}
+    top_train = dict.fromkeys(rows, 0.0)                # what the train adds
     braking_N = 0.0
     for head in np.linspace(L / rc.train_positions, L + length, rc.train_positions):
         st = solve_stage(model, thermal, StageLoads(vertical_N_m=weight, braking_N_m=q_brake,
@@ -97,7 +99,9 @@ def rail_check(s, cb, train, res) -> dict:
         braking_N = max(braking_N, float(np.abs(r.rail_force_N - r0.rail_force_N).max()))
         u = model.frame_displacement(st)
         for k, row in rows.items():
-            top_disp[k] = max(top_disp[k], abs(float((row @ u)[0])))
+            uk = float((row @ u)[0])
+            top_disp[k] = max(top_disp[k], abs(uk))
+            top_train[k] = max(top_train[k], abs(uk - top0[k]))
     # the dynamic bending: the run's wheel loads, the rail on its pads
     EI = rail.E_Pa * rail.I_m4
     k_f = tr.support.pad_vertical_stiffness_MN_m * 1e6 / rc.fastener_spacing_m
@@ -120,7 +124,9 @@ def rail_check(s, cb, train, res) -> dict:
     worst = max(top_disp, key=top_disp.get) if top_disp else None
     disp = {"max": 1e3 * top_disp[worst] if worst else None, "pier": worst,
             "limit": rc.pier_top_limit_mm,
-            "per_pier": {str(k): 1e3 * v for k, v in top_disp.items()}}
+            "per_pier": {str(k): 1e3 * v for k, v in top_disp.items()},
+            "thermal_per_pier": {str(k): 1e3 * abs(v) for k, v in top0.items()},
+            "train_per_pier": {str(k): 1e3 * v for k, v in top_train.items()}}
     disp["ok"] = disp["max"] is not None and disp["max"] <= rc.pier_top_limit_mm
     return {"stress_MPa": stress, "pier_top_displacement_mm": disp, "fastener_uplift_kN": None,
             "not_included": dict(NOT_INCLUDED),
