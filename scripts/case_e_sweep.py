@@ -8,9 +8,9 @@ total, the allowable, the pier-top displacement, and the run time) and
 `rail_check_vs_w.png` (both against w, with their limits). It prints the smallest w for
 which both limits hold.
 
-The total leaves out what the rail check does not compute yet (the double-wall pier's
-additional stress; `rail_check.not_included`). So the smallest w found here is a lower
-bound of the study's answer, not that answer.
+The additional stress is the rail force the train's weight adds through the FE frame
+(the girder's bending and the double-wall piers' deformation; docs/case-e.md). The
+fastener uplift is not computed (`rail_check.not_included`).
 """
 from __future__ import annotations
 
@@ -19,7 +19,7 @@ import json
 import time
 from pathlib import Path
 
-COMPONENTS = ("dynamic", "thermal", "interaction", "braking")
+COMPONENTS = ("dynamic", "thermal", "interaction", "braking", "additional")
 
 
 def main() -> None:
@@ -51,9 +51,7 @@ def main() -> None:
                      "run_time_s": time.perf_counter() - t0})
     wall = time.perf_counter() - t_all
     ok = [r["w_m"] for r in rows if r["stress_ok"] and r["pier_top_ok"]]
-    out = {"rows": rows, "smallest_w_m": min(ok) if ok else None, "sweep_time_s": wall,
-           "not_included": "the double-wall pier's additional stress (sigma_a): the smallest "
-                           "w is a lower bound"}
+    out = {"rows": rows, "smallest_w_m": min(ok) if ok else None, "sweep_time_s": wall}
     (args.out / "sweep.json").write_text(json.dumps(out, indent=2))
     _figure(rows, args.out / "rail_check_vs_w.png")
     if args.json:
@@ -66,7 +64,7 @@ def main() -> None:
               + f" {r['total_MPa']:>8.1f} {r['pier_top_mm']:>14.1f} "
               f"{r['pier_top_thermal_mm']:>14.1f} {r['pier_top_train_mm']:>6.2f}")
     print(f"limits: {rows[0]['allowable_MPa']:.1f} MPa, {rows[0]['pier_top_limit_mm']:g} mm; "
-          f"smallest w meeting both: {out['smallest_w_m']} m (without sigma_a: a lower bound); "
+          f"smallest w meeting both: {out['smallest_w_m']} m; "
           f"sweep {wall:.0f} s; {args.out}")
 
 
@@ -82,7 +80,7 @@ def _figure(rows: list[dict], path: Path) -> None:
         bottom = [b + x for b, x in zip(bottom, v)]
     a1.axhline(rows[0]["allowable_MPa"], color="k", ls="--", label="[sigma] (U75V)")
     a1.set(xlabel="pier-bottom length w (m)", ylabel="rail stress (MPa)",
-           title="rail stress components (no sigma_a yet)")
+           title="rail stress components")
     a1.legend(fontsize=7)
     a2.plot(w, [r["pier_top_mm"] for r in rows], "o-", label="thermal + train")
     a2.plot(w, [r["pier_top_thermal_mm"] for r in rows], "s--", label="thermal")

@@ -23,8 +23,8 @@ def test_the_block_adds_its_components_and_says_what_it_leaves_out(run):
     s, r = run
     rc = r.summary["rail_check"]
     st = rc["stress_MPa"]
-    parts = ("dynamic", "thermal", "interaction", "braking")
-    assert all(st[p] > 0 for p in parts) and st["additional"] is None
+    parts = ("dynamic", "thermal", "interaction", "braking", "additional")
+    assert all(st[p] > 0 for p in parts)
     assert st["total"] == pytest.approx(sum(st[p] for p in parts))
     assert st["allowable"] == pytest.approx(472 / 1.3) and st["ok"] is (st["total"] <= st["allowable"])
     # case E's free rail: 2.478 MPa per degC over 63 / -1.8 / 31 degC (32.8 degC)

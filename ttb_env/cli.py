@@ -409,8 +409,7 @@ def _run_train(args, scen, run) -> int:
         parts = ", ".join(f"{k} {st[k]:.1f}" if st[k] is not None else f"{k} not computed"
                           for k in ("dynamic", "thermal", "interaction", "braking", "additional"))
         print(f"  rail stress ({st['grade']}): {parts}; total {st['total']:.1f} MPa against "
-              f"{st['allowable']:.1f}  {'ok' if st['ok'] else 'EXCEEDED'} (without what is "
-              "not computed: see rail_check.not_included in --json)")
+              f"{st['allowable']:.1f}  {'ok' if st['ok'] else 'EXCEEDED'}")
         if d["max"] is not None:
             print(f"  pier-top longitudinal displacement: {d['max']:.1f} mm at pier {d['pier']} "
                   f"against {d['limit']:g} mm  {'ok' if d['ok'] else 'EXCEEDED'}")

@@ -4,10 +4,11 @@ After the coupled run it puts together, on the scenario's FE bridge:
 
 1. the **track-bridge interaction** (:class:`~ttb_env.track.interaction.FrameInteraction`):
    the deck temperature ``rail_check.deck_delta_T_degC`` first, then at
-   ``train_positions`` positions of the train's head across the bridge its braking
-   (``adhesion`` x its weight, or EN 1991-2's 20 kN/m) and its vertical load (its
-   weight per metre) on the thermal state. It gives the interaction stress (the
-   thermal stage's rail force), the braking stress (what the train adds to it) and
+   ``train_positions`` positions of the train's head across the bridge its vertical
+   load (its weight per metre) and then its braking (``adhesion`` x its weight, or
+   EN 1991-2's 20 kN/m) on the thermal state. It gives the interaction stress (the
+   thermal stage's rail force), the additional and braking stresses (what the weight
+   and then the braking add to it) and
    the pier-top longitudinal displacement (the frame piers' tops, or every pier's:
    thermal + train, and each part alone);
 2. the **free rail's thermal stress** ``E alpha dT`` from the rail's extreme and
@@ -16,9 +17,15 @@ After the coupled run it puts together, on the scenario's FE bridge:
    under each wheel, superposed over the train's wheels on its rail, on the track's
    pad stiffness over the fastener spacing.
 
-Then it runs the check against ``sigma_s / 1.3``. Two items are not computed yet and are
-reported as ``None`` and listed under ``not_included``: the double thin-walled pier's
-additional stress ``sigma_a`` and the fastener uplift force.
+The **additional stress** ``sigma_a`` is the rail force the train's weight adds through
+the FE frame, at the track's lateral eccentricity: the girder's bending and the
+deformation of the piers under it (for case E the double thin-walled piers, whose two
+walls shorten unequally under a load on one side). Each position is therefore two
+stages on the thermal state: the train's weight with the loaded resistance under it
+(``sigma_a``), then its braking on top (``sigma_b``).
+
+Then it runs the check against ``sigma_s / 1.3``. The fastener uplift force is not
+computed: it is reported as ``None`` and listed under ``not_included``.
 """
 from __future__ import annotations
 
@@ -30,8 +37,6 @@ from .rail_stress import (RAILS, rail_moment_under_wheels, rail_stress_check,
                           rail_temperature_change, winkler_beta)
 
 NOT_INCLUDED = {
-    "additional": "the double thin-walled pier's additional stress from eccentric train "
-                  "loads (sigma_a) is not computed yet (issue 21): the total leaves it out",
     "fastener_uplift_kN": "the fastener uplift force needs the rail's vertical uplift, which "
                           "the co-moving rail model does not resolve: not computed",
 }
@@ -90,13 +95,17 @@ def rail_check(s, cb, train, res) -> dict:
     top0 = {k: float((row @ u0)[0]) for k, row in rows.items()}
     top_disp = {k: abs(v) for k, v in top0.items()}
     top_train = dict.fromkeys(rows, 0.0)                # what the train adds
-    braking_N = 0.0
+    braking_N = vertical_N = 0.0
     for head in np.linspace(L / rc.train_positions, L + length, rc.train_positions):
-        st = solve_stage(model, thermal, StageLoads(vertical_N_m=weight, braking_N_m=q_brake,
-                                                    train_m=(head - length, head)),
-                         name=f"rail check: train head at {head:.0f} m")
-        r = model.result(st)
-        braking_N = max(braking_N, float(np.abs(r.rail_force_N - r0.rail_force_N).max()))
+        train_m = (head - length, head)
+        # the train arrives (its weight, the loaded resistance under it), then brakes
+        st_v = solve_stage(model, thermal, StageLoads(vertical_N_m=weight, train_m=train_m),
+                           name=f"rail check: train weight, head at {head:.0f} m")
+        st = solve_stage(model, st_v, StageLoads(braking_N_m=q_brake, train_m=train_m),
+                         name=f"rail check: braking, head at {head:.0f} m")
+        r_v, r = model.result(st_v), model.result(st)
+        vertical_N = max(vertical_N, float(np.abs(r_v.rail_force_N - r0.rail_force_N).max()))
+        braking_N = max(braking_N, float(np.abs(r.rail_force_N - r_v.rail_force_N).max()))
         u = model.frame_displacement(st)
         for k, row in rows.items():
             uk = float((row @ u)[0])
@@ -118,9 +127,9 @@ def rail_check(s, cb, train, res) -> dict:
                                                                    rc.rail_min_degC,
                                                                    rc.locking_degC),
                               interaction_force_N=0.5 * float(np.abs(r0.rail_force_N).max()),
-                              braking_force_N=0.5 * braking_N)
+                              braking_force_N=0.5 * braking_N,
+                              additional_MPa=0.5 * vertical_N / rail.area_m2 / 1e6)
     stress = check.to_dict()
-    stress["additional"] = None
     worst = max(top_disp, key=top_disp.get) if top_disp else None
     disp = {"max": 1e3 * top_disp[worst] if worst else None, "pier": worst,
             "limit": rc.pier_top_limit_mm,
