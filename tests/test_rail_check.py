@@ -29,7 +29,10 @@ def test_the_block_adds_its_components_and_says_what_it_leaves_out(run):
     assert st["allowable"] == pytest.approx(472 / 1.3) and st["ok"] is (st["total"] <= st["allowable"])
     # case E's free rail: 2.478 MPa per degC over 63 / -1.8 / 31 degC (32.8 degC)
     assert st["thermal"] == pytest.approx(RAILS["CHN60"].thermal_MPa_per_degC * 32.8)
-    assert set(rc["not_included"]) == set(NOT_INCLUDED) and rc["fastener_uplift_kN"] is None
+    assert set(rc["not_included"]) == set(NOT_INCLUDED)
+    # the uplift: the pad stiffness times the rail's largest lift under the wheels, a
+    # fraction of a wheel load (Hetenyi's lift beyond a single load is 4 % of it)
+    assert 0 < rc["fastener_uplift_kN"] < 0.2 * r.result.Q0.max() / 1e3
     d = rc["pier_top_displacement_mm"]
     assert set(d["per_pier"]) == {"7", "8"} and d["max"] == max(d["per_pier"].values())
     assert d["ok"] is (d["max"] <= 31.6)

@@ -5,7 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from ttb_env.safety.rail_stress import (RAILS, allowable_MPa, rail_moment_under_wheels,
+from ttb_env.safety.rail_stress import (RAILS, allowable_MPa, rail_deflection_under_wheels,
+                                        rail_moment_under_wheels,
                                         rail_stress_check, rail_temperature_change,
                                         winkler_beta)
 from ttb_env.track.interaction import braking_from_train
@@ -40,7 +41,7 @@ def _fd_rail_moments(x_loads, P, EI, k, L=60.0, h=0.002):
         f[int(round((xl + L / 2) / h))] += p / h
     w = sla.spsolve(A, f)
     i = np.array([int(round((xl + L / 2) / h)) for xl in x_loads])
-    return -EI * (w[i + 1] - 2 * w[i] + w[i - 1]) / h**2
+    return -EI * (w[i + 1] - 2 * w[i] + w[i - 1]) / h**2, x, w
 
 
 def test_winkler_moment_matches_a_finite_difference_rail():
@@ -56,8 +57,15 @@ def test_winkler_moment_matches_a_finite_difference_rail():
     assert M1 == pytest.approx(P / (4 * beta), rel=1e-12)
     xs, Ps = np.array([-1.25, 1.25]), np.array([80e3, 95e3])
     M2 = rail_moment_under_wheels(xs, Ps, EI, k)
-    np.testing.assert_allclose(M2, _fd_rail_moments(xs, Ps, EI, k), rtol=1e-4)
-    np.testing.assert_allclose(M1, _fd_rail_moments([0.0], [P], EI, k), rtol=1e-4)
+    M_fd, x_fd, w_fd = _fd_rail_moments(xs, Ps, EI, k)
+    np.testing.assert_allclose(M2, M_fd, rtol=1e-4)
+    np.testing.assert_allclose(M1, _fd_rail_moments([0.0], [P], EI, k)[0], rtol=1e-4)
+    # the deflection, and the uplift between and beyond the wheels (where a fastener is
+    # pulled): against the same rail to 1e-4 of the largest deflection
+    pts = np.linspace(-6.0, 6.0, 49)
+    w = rail_deflection_under_wheels(pts, xs, Ps, EI, k)
+    np.testing.assert_allclose(w, np.interp(pts, x_fd, w_fd), rtol=0, atol=1e-4 * w.max())
+    assert w.min() < 0 and w.max() > 0
 
 
 def test_the_check_adds_its_components():

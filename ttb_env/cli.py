@@ -413,6 +413,7 @@ def _run_train(args, scen, run) -> int:
         if d["max"] is not None:
             print(f"  pier-top longitudinal displacement: {d['max']:.1f} mm at pier {d['pier']} "
                   f"against {d['limit']:g} mm  {'ok' if d['ok'] else 'EXCEEDED'}")
+        print(f"  fastener uplift: {rc['fastener_uplift_kN']:.2f} kN")
     return 0
 
 

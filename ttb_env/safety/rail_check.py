@@ -24,8 +24,9 @@ walls shorten unequally under a load on one side). Each position is therefore tw
 stages on the thermal state: the train's weight with the loaded resistance under it
 (``sigma_a``), then its braking on top (``sigma_b``).
 
-Then it runs the check against ``sigma_s / 1.3``. The fastener uplift force is not
-computed: it is reported as ``None`` and listed under ``not_included``.
+Then it runs the check against ``sigma_s / 1.3``. The **fastener uplift force** is the
+pad stiffness times the rail's largest uplift under the run's wheel loads (the same
+Winkler rail: between the bogies and beyond the train the rail lifts).
 """
 from __future__ import annotations
 
@@ -33,13 +34,10 @@ import time
 
 import numpy as np
 
-from .rail_stress import (RAILS, rail_moment_under_wheels, rail_stress_check,
-                          rail_temperature_change, winkler_beta)
+from .rail_stress import (RAILS, rail_deflection_under_wheels, rail_moment_under_wheels,
+                          rail_stress_check, rail_temperature_change, winkler_beta)
 
-NOT_INCLUDED = {
-    "fastener_uplift_kN": "the fastener uplift force needs the rail's vertical uplift, which "
-                          "the co-moving rail model does not resolve: not computed",
-}
+NOT_INCLUDED: dict[str, str] = {}
 
 
 def deck_joints(fe, line: str = "deck") -> list[float]:
@@ -122,6 +120,17 @@ def rail_check(s, cb, train, res) -> dict:
     # their spacing, so one matrix serves the whole run)
     E = np.array([rail_moment_under_wheels(x, e, EI, k_f) for e in np.eye(x.size)])
     moment = max(float(np.where(on, Q[:, :, side] @ E, 0.0).max()) for side in range(2))
+    # the fastener uplift: the rail lifts where the deflection under the wheels turns
+    # negative (between the bogies and beyond the train); every 5th recorded step, on a
+    # 0.25 m grid along the train and 10 m beyond it, over the bridge
+    k_pad = tr.support.pad_vertical_stiffness_MN_m * 1e6
+    xe = np.arange(x.min() - 10.0, x.max() + 10.0 + 1e-9, 0.25)
+    Dw = rail_deflection_under_wheels(xe, x, np.eye(x.size), EI, k_f).T   # (n_ws, n_e)
+    rows_t = slice(None, None, 5)
+    pos_e = res.head_x_m[rows_t, None] + xe[None, :]
+    on_e = (pos_e >= 0.0) & (pos_e <= L)
+    uplift = max(float(np.where(on_e, -(Q[rows_t, :, side] @ Dw), 0.0).max())
+                 for side in range(2))
     check = rail_stress_check(rail=rail, grade=rc.grade, moment_Nm=moment,
                               rail_dT_degC=rail_temperature_change(rc.rail_max_degC,
                                                                    rc.rail_min_degC,
@@ -137,7 +146,8 @@ def rail_check(s, cb, train, res) -> dict:
             "thermal_per_pier": {str(k): 1e3 * abs(v) for k, v in top0.items()},
             "train_per_pier": {str(k): 1e3 * v for k, v in top_train.items()}}
     disp["ok"] = disp["max"] is not None and disp["max"] <= rc.pier_top_limit_mm
-    return {"stress_MPa": stress, "pier_top_displacement_mm": disp, "fastener_uplift_kN": None,
+    return {"stress_MPa": stress, "pier_top_displacement_mm": disp,
+            "fastener_uplift_kN": k_pad * max(uplift, 0.0) / 1e3,
             "not_included": dict(NOT_INCLUDED),
             "inputs": {"rail": rc.rail, "grade": rc.grade, "deck_delta_T_degC": rc.deck_delta_T_degC,
                        "rail_delta_T_degC": rail_temperature_change(rc.rail_max_degC,
@@ -146,5 +156,6 @@ def rail_check(s, cb, train, res) -> dict:
                        "deck_resistance_kN_m": fasteners.unloaded_N_m / 1e3,
                        "braking_kN_m": q_brake / 1e3, "train_weight_kN_m": weight / 1e3,
                        "train_length_m": length, "winkler_beta_1_m": winkler_beta(EI, k_f),
-                       "max_rail_moment_kNm": moment / 1e3},
+                       "max_rail_moment_kNm": moment / 1e3,
+                       "max_rail_uplift_mm": 1e3 * max(uplift, 0.0)},
             "run_time_s": time.perf_counter() - t0}

@@ -19,6 +19,10 @@ against the allowable ``[sigma] = sigma_s / K`` with the rail steel's yield stre
 - ``sigma_tb`` and ``sigma_b``: the interaction and braking rail forces
   (:mod:`ttb_env.track.interaction`) over the rail's area.
 - ``sigma_a``: given by the caller (case E derives it from the FE frame).
+
+The fastener uplift follows from the same rail: where the deflection under the row of
+wheels is negative, the fastener there is pulled by its stiffness times the uplift
+(:func:`rail_deflection_under_wheels`).
 """
 from __future__ import annotations
 
@@ -96,6 +100,18 @@ def rail_moment_under_wheels(x_wheels_m: np.ndarray, loads_N: np.ndarray, EI_Nm2
     xi = beta * np.abs(x[:, None] - x[None, :])
     eta = np.exp(-xi) * (np.cos(xi) - np.sin(xi))
     return eta @ Q / (4.0 * beta)
+
+
+def rail_deflection_under_wheels(x_eval_m: np.ndarray, x_wheels_m: np.ndarray,
+                                 loads_N: np.ndarray, EI_Nm2: float,
+                                 foundation_N_m2: float) -> np.ndarray:
+    """The rail's deflection (m, down positive) at ``x_eval_m`` under a row of wheel
+    loads: Hetenyi's ``w = Q beta / (2 k_f) exp(-xi) (cos xi + sin xi)`` superposed. It
+    is negative (the rail lifts) from ``xi = 3 pi / 4`` on, where a fastener is pulled."""
+    beta = winkler_beta(EI_Nm2, foundation_N_m2)
+    xi = beta * np.abs(np.asarray(x_eval_m, float)[:, None] - np.asarray(x_wheels_m, float)[None, :])
+    eta1 = np.exp(-xi) * (np.cos(xi) + np.sin(xi))
+    return eta1 @ np.asarray(loads_N, float) * beta / (2.0 * foundation_N_m2)
 
 
 @dataclass(frozen=True)
