@@ -66,7 +66,33 @@ def cmd_sweep(args) -> int:
               f"({d['runs_per_minute']:.1f} runs/min)")
         for f in d["failures"]:
             print(f"  failed {f['inputs']}: {f['error']}")
+        _rail_check_report(args.store)
     return 1 if report.n_failed else 0
+
+
+def _rail_check_report(store_dir) -> None:
+    """After a campaign over one scenario value whose runs carry a ``rail_check`` block
+    (case E's pier-bottom length, say): the rail check against that value, the smallest
+    value meeting both limits, and a figure in the store."""
+    from ttb_env.safety.rail_check import sweep_figure, sweep_rows, sweep_table
+
+    from .store import INPUT_PREFIX, CampaignStore
+
+    rows = [r for r in CampaignStore(store_dir).latest().values()
+            if r["status"] == "ok" and r.get("summary_json")]
+    if not rows:
+        return
+    varied = [k for k in rows[0] if k.startswith(INPUT_PREFIX)
+              and len({r.get(k) for r in rows}) > 1]
+    summaries = [json.loads(r["summary_json"]) for r in rows]
+    if len(varied) != 1 or not all("rail_check" in s for s in summaries):
+        return
+    key = varied[0][len(INPUT_PREFIX):]
+    table = sweep_rows([(float(r[varied[0]]), s) for r, s in zip(rows, summaries)])
+    print(sweep_table(table, key))
+    fig = Path(store_dir) / f"rail_check_vs_{key.rsplit('.', 1)[-1]}.png"
+    sweep_figure(table, key, fig)
+    print(f"  figure: {fig}")
 
 
 def add_parsers(sub) -> None:

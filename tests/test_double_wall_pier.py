@@ -1,6 +1,7 @@
 """Case E's combined double thin-walled pier (``rigid_frame.main_pier_type =
 'double_wall'``): its section constants, the schema's checks, the builder's geometry,
-and the frame's longitudinal stiffness growing with the pier-bottom length w."""
+the frame's longitudinal stiffness growing with the pier-bottom length w, and one pier
+against an independent OpenSeesPy model."""
 from __future__ import annotations
 
 import numpy as np
@@ -74,3 +75,122 @@ def test_the_walls_meet_the_girder_and_w_stiffens_the_frame():
     c16, _ = _girder_compliance(16.0)
     c20, _ = _girder_compliance(20.0)
     assert c12 > c16 > c20 > 0
+
+
+def test_one_double_wall_pier_against_opensees():
+    # pier 7 of case E (82 m, w = 14 m) as the builder makes it, under a stiff girder
+    # stub on its two walls, on its pile-cap springs: the longitudinal and vertical
+    # compliance at the girder, against an OpenSeesPy model built here from the same
+    # inputs with exact solid-minus-void sections and 1 m elements. They differ by the
+    # toolkit's thin-walled centre-line sections ((t / D)^2 ~ 0.5 % on the hollow part's
+    # second moments, most of which the cap and walls' share of the compliance dilutes)
+    # and its 4 m prismatic elements on the taper (~0.1 %): 1 % (measured 0.19 %
+    # longitudinal, 0.001 % vertical)
+    ops = pytest.importorskip("openseespy.opensees", reason="OpenSeesPy is in the dev extra")
+    from ttb_env.bridge.builders import Z, assemble, key, mesh_line
+    from ttb_env.bridge.model import BeamSection, FrameBuilder
+    from ttb_env.bridge.types.rigid_frame import add_double_wall_pier
+
+    s = load(CASE_E, ["bridge.pier_bottom_length_m=14.0"])
+    b = s.bridge
+    dw, w = b.rigid_frame.double_wall, b.pier_bottom_length_m
+    xp, half, h = 0.0, 0.5 * dw.wall_spacing_m, b.pier_heights[6]
+    stiff = BeamSection(E=3.45e10, G=1.4e10, A=100.0, Iy=1e3, Iz=1e3, J=1e3, rho=0.0)
+    fb = FrameBuilder()
+    girder = mesh_line(fb, "deck", (xp - half, 0.0, b.deck_z_m), (xp + half, 0.0, b.deck_z_m),
+                       [half], 1.0, lambda _: stiff, Z)
+    nodes = {key(xp - half + s_): n for s_, n in girder.items()}
+    add_double_wall_pier(fb, b, 7, xp, nodes)
+    fe = assemble(fb, b)
+    top = fe.named_nodes["pier7_top"]
+    mine = []
+    for d in (0, 2):
+        f = np.asarray(fe.node_matrix(top)[d].todense()).ravel()
+        mine.append(float((fe.node_matrix(top)[d] @ sla.spsolve(fe.K.tocsc(), f))[0]))
+
+    ops.wipe()
+    ops.model("basic", "-ndm", 3, "-ndf", 6)
+    nid = [0]
+
+    def node(x, z):
+        nid[0] += 1
+        ops.node(nid[0], x, 0.0, z)
+        return nid[0]
+
+    ops.geomTransf("Linear", 1, 0.0, 0.0, 1.0)        # horizontal members
+    ops.geomTransf("Linear", 2, 1.0, 0.0, 0.0)        # vertical members
+    eid = [0]
+    E, G = dw.E_Pa, dw.E_Pa / (2 * (1 + dw.nu))
+
+    def beam(i, j, A, Iy, Iz, J, transf, e=E, g=G):
+        eid[0] += 1
+        ops.element("elasticBeamColumn", eid[0], i, j, A, e, g, J, Iy, Iz, transf)
+
+    def hollow(B, D, t):
+        bi, di = B - 2 * t, D - 2 * t
+        J = 2 * t * (B - t) ** 2 * (D - t) ** 2 / ((B - t) + (D - t))
+        return B * D - bi * di, (B * D**3 - bi * di**3) / 12, (D * B**3 - di * bi**3) / 12, J
+
+    def solid(B, D):
+        a, t = max(B, D), min(B, D)
+        return B * D, B * D**3 / 12, D * B**3 / 12, a * t**3 * (1 / 3 - 0.21 * t / a * (1 - t**4 / (12 * a**4)))
+
+    base_z = b.deck_z_m - h
+    ground, base = node(xp, base_z), node(xp, base_z)
+    ops.fix(ground, 1, 1, 1, 1, 1, 1)
+    mats = []
+    for dof, kk in enumerate(b.foundation.k):
+        ops.uniaxialMaterial("Elastic", 10 + dof, kk)
+        mats.append(10 + dof)
+    eid[0] += 1
+    ops.element("zeroLength", eid[0], ground, base, "-mat", *mats, "-dir", 1, 2, 3, 4, 5, 6)
+    n_low = int(round(dw.lower_height_m))                   # 1 m elements up the taper
+    prev = base
+    for i in range(n_low):
+        z_mid = i + 0.5
+        nxt = node(xp, base_z + i + 1.0)
+        beam(prev, nxt, *hollow(dw.width_lateral_m, w - 2 * dw.taper_longitudinal * z_mid,
+                                dw.lower_wall_m), 2)
+        prev = nxt
+    z1 = base_z + dw.lower_height_m
+    top_len = w - 2 * dw.taper_longitudinal * dw.lower_height_m
+    zc, zt = z1 + dw.cap_depth_m / 2, z1 + dw.cap_depth_m
+    centre = node(xp, zc)
+    beam(prev, centre, *solid(dw.width_lateral_m, top_len), 2)
+    g_nodes = {}
+    for d in (-half, half):
+        end = node(xp + d, zc)
+        beam(centre, end, *solid(dw.width_lateral_m, dw.cap_depth_m), 1)
+        foot = node(xp + d, zt)
+        beam(end, foot, *solid(dw.width_lateral_m, top_len), 2)
+        n_w = int(round(b.deck_z_m - zt))
+        prev_w = foot
+        for i in range(n_w):
+            z = zt + (b.deck_z_m - zt) * (i + 1) / n_w
+            nxt = node(xp + d, z)
+            beam(prev_w, nxt, *solid(dw.width_lateral_m, dw.wall_thickness_m), 2)
+            prev_w = nxt
+        g_nodes[d] = prev_w
+    g_mid = node(xp, b.deck_z_m)
+    for d in (-half, half):
+        beam(g_nodes[d], g_mid, stiff.A, stiff.Iy, stiff.Iz, stiff.J, 1, stiff.E, stiff.G)
+    theirs = []
+    for tag, d in enumerate((1, 3), 1):
+        ops.timeSeries("Linear", tag)
+        ops.pattern("Plain", tag, tag)
+        ops.load(g_mid, *[1.0 if k == d else 0.0 for k in range(1, 7)])
+        ops.system("UmfPack")
+        ops.numberer("RCM")
+        ops.constraints("Plain")
+        ops.integrator("LoadControl", 1.0)
+        ops.algorithm("Linear")
+        ops.analysis("Static")
+        assert ops.analyze(1) == 0
+        theirs.append(ops.nodeDisp(g_mid, d))
+        ops.wipeAnalysis()
+        ops.remove("loadPattern", tag)
+        ops.reset()                                   # the next case from rest
+    ops.wipe()
+    print(f"compliance x / z: toolkit {mine[0]:.4e} / {mine[1]:.4e}, OpenSees "
+          f"{theirs[0]:.4e} / {theirs[1]:.4e} m/N")
+    np.testing.assert_allclose(mine, theirs, rtol=1e-2)

@@ -75,3 +75,22 @@ def test_bad_rail_check_input_is_refused():
         load("rigid-frame-pier-stiffness", ["rail_check.locking_degC=70.0"])
     with pytest.raises(ScenarioError, match="train.enabled"):
         load("rigid-frame-pier-stiffness", ["train.enabled=false"])
+
+
+def test_the_sweep_report_finds_the_smallest_passing_value(run, tmp_path):
+    import copy
+
+    from ttb_env.safety.rail_check import smallest_passing, sweep_figure, sweep_rows, sweep_table
+
+    s, r = run
+    base = r.summary
+    failing = copy.deepcopy(base)
+    failing["rail_check"]["pier_top_displacement_mm"]["ok"] = False     # as if too soft
+    rows = sweep_rows([(14.0, base), (12.0, failing), (16.0, base)])
+    assert [x["value"] for x in rows] == [12.0, 14.0, 16.0]
+    assert smallest_passing(rows) == 14.0
+    assert smallest_passing(sweep_rows([(12.0, failing)])) is None
+    text = sweep_table(rows, "bridge.pier_bottom_length_m")
+    assert "smallest bridge.pier_bottom_length_m meeting both: 14.0" in text
+    sweep_figure(rows, "bridge.pier_bottom_length_m", tmp_path / "f.png")
+    assert (tmp_path / "f.png").stat().st_size > 10_000

@@ -159,3 +159,73 @@ def rail_check(s, cb, train, res) -> dict:
                        "max_rail_moment_kNm": moment / 1e3,
                        "max_rail_uplift_mm": 1e3 * max(uplift, 0.0)},
             "run_time_s": time.perf_counter() - t0}
+
+
+COMPONENTS = ("dynamic", "thermal", "interaction", "braking", "additional")
+
+
+def sweep_rows(summaries: list[tuple[float, dict]]) -> list[dict]:
+    """One row per ``(value, summary)`` of runs that differ in one scenario value: the
+    rail check's components, total, limits and pier-top displacement (its thermal and
+    train parts), sorted by the value."""
+    rows = []
+    for value, s in sorted(summaries, key=lambda p: p[0]):
+        rc = s["rail_check"]
+        st, d = rc["stress_MPa"], rc["pier_top_displacement_mm"]
+        rows.append({"value": float(value), **{k: st[k] for k in COMPONENTS},
+                     "total_MPa": st["total"], "allowable_MPa": st["allowable"],
+                     "stress_ok": st["ok"], "pier_top_mm": d["max"], "pier": d["pier"],
+                     "pier_top_limit_mm": d["limit"], "pier_top_ok": d["ok"],
+                     "pier_top_thermal_mm": d["thermal_per_pier"][str(d["pier"])],
+                     "pier_top_train_mm": d["train_per_pier"][str(d["pier"])],
+                     "fastener_uplift_kN": rc["fastener_uplift_kN"]})
+    return rows
+
+
+def smallest_passing(rows: list[dict]) -> float | None:
+    """The smallest value at which both the rail stress and the pier-top displacement
+    hold (None: at none)."""
+    ok = [r["value"] for r in rows if r["stress_ok"] and r["pier_top_ok"]]
+    return min(ok) if ok else None
+
+
+def sweep_table(rows: list[dict], key: str) -> str:
+    """The rows as a printable table, with the limits and the smallest passing value."""
+    head = f"{key:>28} " + " ".join(f"{k:>11}" for k in COMPONENTS)
+    lines = [head + f" {'total':>8} {'pier top mm':>12} {'thermal':>8} {'train':>6}"]
+    for r in rows:
+        lines.append(f"{r['value']:>28.4g} " + " ".join(f"{r[k]:>11.1f}" for k in COMPONENTS)
+                     + f" {r['total_MPa']:>8.1f} {r['pier_top_mm']:>12.1f} "
+                       f"{r['pier_top_thermal_mm']:>8.1f} {r['pier_top_train_mm']:>6.2f}")
+    lines.append(f"limits {rows[0]['allowable_MPa']:.1f} MPa and {rows[0]['pier_top_limit_mm']:g} "
+                 f"mm; smallest {key} meeting both: {smallest_passing(rows)}")
+    return "\n".join(lines)
+
+
+def sweep_figure(rows: list[dict], key: str, path) -> None:
+    """The stress components (stacked) and the pier-top displacement against the swept
+    value, with their limits."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    v = [r["value"] for r in rows]
+    width = 0.6 * (min(np.diff(v)) if len(v) > 1 else 1.0)
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4))
+    bottom = np.zeros(len(rows))
+    for k in COMPONENTS:
+        part = np.array([r[k] for r in rows])
+        a1.bar(v, part, bottom=bottom, width=width, label=k)
+        bottom += part
+    a1.axhline(rows[0]["allowable_MPa"], color="k", ls="--", label="allowable")
+    a1.set(xlabel=key, ylabel="rail stress (MPa)", title="rail stress components")
+    a1.legend(fontsize=7)
+    a2.plot(v, [r["pier_top_mm"] for r in rows], "o-", label="thermal + train")
+    a2.plot(v, [r["pier_top_thermal_mm"] for r in rows], "s--", label="thermal")
+    a2.plot(v, [r["pier_top_train_mm"] for r in rows], "^:", label="train (weight, braking)")
+    a2.axhline(rows[0]["pier_top_limit_mm"], color="k", ls="--", label="limit")
+    a2.set(xlabel=key, ylabel="pier-top longitudinal displacement (mm)", title="pier top")
+    a2.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=150)
+    plt.close(fig)
