@@ -46,6 +46,11 @@ def test_bad_double_wall_input_is_refused(sets, match):
         load(CASE_E, sets)
 
 
+def test_a_pier_bottom_length_on_another_bridge_is_refused():
+    with pytest.raises(ScenarioError, match="only for double thin-walled piers"):
+        load("sea-bridge-ship-impact", ["bridge.pier_bottom_length_m=14.0"])
+
+
 def _girder_compliance(w: float) -> tuple[float, object]:
     """Longitudinal displacement of the girder over pier 7 under a unit longitudinal
     force there (m/N), on the full FE frame."""

@@ -829,6 +829,11 @@ def _join(prefix: str, name: str) -> str:
 def _check_consistency(s: Scenario) -> None:
     """Cross-field checks: values that are each in range but impossible together."""
     b = s.bridge
+    if b.pier_bottom_length_m and not (b.type == "rigid_frame"
+                                       and b.rigid_frame.main_pier_type == "double_wall"):
+        raise ScenarioError(f"bridge.pier_bottom_length_m = {b.pier_bottom_length_m:g}: only "
+                            "for double thin-walled piers (bridge.type = 'rigid_frame' with "
+                            "bridge.rigid_frame.main_pier_type = 'double_wall')")
     rc = s.rail_check
     if rc.enabled:
         if not rc.rail_min_degC <= rc.locking_degC <= rc.rail_max_degC:
@@ -999,9 +1004,6 @@ def _check_rigid_frame(b: BridgeSpec, n_piers: int) -> None:
                 raise ScenarioError(f"{key}.lower_height_m = {dw.lower_height_m:g}: with the "
                                     f"{dw.cap_depth_m:g} m cap it leaves no wall below the "
                                     f"girder on pier {k} ({h:g} m high)")
-    elif w:
-        raise ScenarioError(f"bridge.pier_bottom_length_m = {w:g}: only for "
-                            "bridge.rigid_frame.main_pier_type = 'double_wall'")
 
 
 def _check_cable_stayed(b: BridgeSpec, n_piers: int) -> None:
