@@ -243,10 +243,14 @@ class Surrogate:
         ``1 - prod_i Phi((limit_i - mean_i) / std_i)`` over the safety outputs (max Y/Q,
         max dQ/Q0; taken as independent, the std covering the irregularity scatter).
         ``limits``: ``{output name: limit}``, default the campaign's."""
+        return self.exceedance_from(self.predict(points), limits)
+
+    def exceedance_from(self, pred: dict, limits: dict | None = None) -> np.ndarray:
+        """:meth:`exceedance_probability` of a :meth:`predict` result already at hand
+        (a caller that also wants the means asks the ensemble once)."""
         from scipy.stats import norm
 
         lim = {**self.limits, **(limits or {})}
-        pred = self.predict(points)
         safe = np.ones(len(pred["in_range"]))
         for name in SAFETY_OUTPUTS:
             if name not in pred or name not in lim:
@@ -254,6 +258,17 @@ class Surrogate:
             m, sd = pred[name]["mean"], np.maximum(pred[name]["std"], 1e-12)
             safe *= norm.cdf((lim[name] - m) / sd)
         return 1.0 - safe
+
+    def clip_to_range(self, points):
+        """``points`` (a list of dicts, or a dict of columns) with every numeric input
+        clipped to the campaign's range: the caller accepts the nearest trained state
+        (the speed-control environments and the planner do, and say so)."""
+        rng = {p.key: (p.low, p.high) for p in self.parameters if not p.categorical}
+        if isinstance(points, dict):
+            return {k: (np.clip(np.asarray(v, float), *rng[k]) if k in rng else v)
+                    for k, v in points.items()}
+        return [{k: (float(min(max(v, rng[k][0]), rng[k][1])) if k in rng else v)
+                 for k, v in p.items()} for p in points]
 
     def predict_components(self, points) -> dict:
         """``{name: (mean, aleatoric std, epistemic std)}`` (active learning uses the

@@ -390,20 +390,13 @@ class ShipImpactAlertEnv(SpeedControlEnv):
         if head_x_m < SURROGATE_NEAREST_M:
             return 0.0, 0.0, 0.0
         sur = self._surrogate
-        rng = {p.key: (p.low, p.high) for p in sur.parameters if not p.categorical}
-
-        def clip(key, v):
-            lo, hi = rng[key]
-            return float(min(max(v, lo), hi))
-
-        point = {"episode.speed_kmh": clip("episode.speed_kmh", 3.6 * speed_m_s),
-                 "episode.head_x_m": clip("episode.head_x_m", head_x_m),
-                 "episode.accel_m_s2": clip("episode.accel_m_s2", accel_m_s2),
-                 "event.type": event["impact_type"], "event.peak_force_MN":
-                     clip("event.peak_force_MN", float(event["peak_force_MN"])),
-                 "event.pier": int(event["pier"]), "contact.profile": event["profile"]}
-        pred = sur.predict([point])
-        p = sur.exceedance_probability([point], self._limits)
+        points = sur.clip_to_range([{
+            "episode.speed_kmh": 3.6 * speed_m_s, "episode.head_x_m": head_x_m,
+            "episode.accel_m_s2": accel_m_s2, "event.type": event["impact_type"],
+            "event.peak_force_MN": float(event["peak_force_MN"]),
+            "event.pier": int(event["pier"]), "contact.profile": event["profile"]}])
+        pred = sur.predict(points)
+        p = sur.exceedance_from(pred, self._limits)
         return (float(p[0]), float(pred["max_derailment_coefficient"]["mean"][0]),
                 float(pred["max_unloading_ratio"]["mean"][0]))
 

@@ -145,15 +145,12 @@ class AlertPlanner:
         if not keep.any():
             return 0.0
         pier = int(np.argmin(np.abs(self.pier_x - (o["head_m"] + o["pier_from_head_m"])))) + 1
-        rng = {p.key: (p.low, p.high) for p in self.sur.parameters if not p.categorical}
-        clip = {k: (lambda y, k=k: np.clip(y, *rng[k])) for k in rng}
         n = int(keep.sum())
-        pts = {"episode.speed_kmh": clip["episode.speed_kmh"](3.6 * vs[keep]),
-               "episode.head_x_m": clip["episode.head_x_m"](xs[keep]),
-               "episode.accel_m_s2": clip["episode.accel_m_s2"](acs[keep]),
-               "event.type": np.array([o["type"]] * n),
-               "event.peak_force_MN": clip["event.peak_force_MN"](np.full(n, o["force_MN"])),
-               "event.pier": np.full(n, pier), "contact.profile": np.array([self.profile] * n)}
+        pts = self.sur.clip_to_range({
+            "episode.speed_kmh": 3.6 * vs[keep], "episode.head_x_m": xs[keep],
+            "episode.accel_m_s2": acs[keep], "event.type": np.array([o["type"]] * n),
+            "event.peak_force_MN": np.full(n, o["force_MN"]), "event.pier": np.full(n, pier),
+            "contact.profile": np.array([self.profile] * n)})
         return float(np.max(self.sur.exceedance_probability(pts, self.limits)))
 
     def __call__(self, obs) -> np.ndarray:

@@ -98,9 +98,9 @@ class SurrogateCost(gym.Wrapper):
         environment's event dict) and whether the point lies in the surrogate's ranges."""
         point = {"train.speed_kmh": speed_kmh, "event.peak_force_MN": event["peak_force_MN"],
                  "event.type": event["impact_type"], "contact.profile": event["profile"]}
-        pt = [{k: point[k] for k in self.surrogate.keys}]
-        _, inr = self.surrogate.encode(pt)
-        return float(self.surrogate.exceedance_probability(pt, self._limits)[0]), bool(inr[0])
+        pred = self.surrogate.predict([{k: point[k] for k in self.surrogate.keys}])
+        return (float(self.surrogate.exceedance_from(pred, self._limits)[0]),
+                bool(pred["in_range"][0]))
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
