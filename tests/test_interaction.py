@@ -17,6 +17,7 @@ issue's).
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -391,3 +392,47 @@ def test_the_fe_frame_gives_what_the_beam_deck_gives_on_a_simply_supported_span(
         np.testing.assert_allclose(ra.deck_top_disp_m[on], rb.deck_top_disp_m[on], rtol=0,
                                    atol=1e-6 * np.abs(rb.deck_top_disp_m[on]).max())
     assert frame.frame_displacement(a).shape == (cb.fe.n_dof,)
+
+
+def test_a_rail_expansion_device_lets_the_rail_breathe():
+    # a device on the embankment, 200 m from the deck; the rail cools by 40 degC. At
+    # the device the rail passes no force, and from there on its resistance builds
+    # the force up at the plateau r = 20 kN/m until it reaches the restrained E A alpha
+    # dT (the breathing length E A alpha dT / r, 77 m here): in the slipping zone the
+    # force is exactly r times the distance (the Newton tolerance on 1e6 N), beyond
+    # it the fully restrained value; without the device the rail stays restrained
+    # everywhere (E A alpha dT throughout, no interaction). The elastic transition
+    # (u0 = 2 mm) sits between
+    x_dev = -200.0
+    m = TrackBridgeInteraction(TrackBridge(
+        (InteractionDeck(0.0, L_DECK, E_DECK * A_DECK, E_DECK * I_DECK, 0.0, ALPHA_DECK,
+                         (DeckSupport(0.0, K_FIXED), DeckSupport(L_DECK, 0.0))),),
+        E_RAIL * A_RAIL, ALPHA_RAIL, TrackResistance.uic_ballasted(),
+        TrackResistance.uic_ballasted(), embankment_m=600.0, element_m=0.5,
+        expansion_devices_m=(x_dev,)))
+    dT = -40.0
+    st = solve_stage(m, m.initial_state(), StageLoads(rail_dT_degC=dT))
+    r = m.result(st)
+    N_full = -E_RAIL * A_RAIL * ALPHA_RAIL * dT                # tension when cooled
+    breathing = N_full / 20e3
+    assert breathing == pytest.approx(77.3, abs=0.1)
+    e = int(np.flatnonzero(m.mesh.rail_cut)[0])            # the cut element
+    N = r.rail_force_N                                      # the rail's whole axial force
+    assert N[e] == 0.0
+    # distance of each element's middle from its side's free end; the free end's node
+    # also holds half the device element's resistance, 0.25 m of it
+    xl, xr = r.x_m[e], r.x_m[e + 1]
+    dist = np.where(r.x_elem_m < xl, xl - r.x_elem_m, r.x_elem_m - xr)
+    near = (r.x_elem_m < xl) | (r.x_elem_m > xr)
+    near &= dist < 0.6 * breathing
+    np.testing.assert_allclose(N[near], 20e3 * (dist[near] + 0.25), rtol=0, atol=1e-6 * N_full)
+    # beyond the slipping zone the rest decays elastically as exp(-lambda s), lambda =
+    # sqrt(k / EA) = 0.056 1/m: 220 m on (300 m from the device) it is 4e-6 of r / lambda
+    far = (dist > 300.0) & (r.x_elem_m < -100.0)
+    assert far.sum() > 100
+    np.testing.assert_allclose(N[far], N_full, rtol=1e-5)
+    plain = TrackBridgeInteraction(replace(m.tb, expansion_devices_m=()))
+    r0 = plain.result(solve_stage(plain, plain.initial_state(), StageLoads(rail_dT_degC=dT)))
+    np.testing.assert_allclose(r0.rail_force_N, N_full, rtol=1e-9)
+    with pytest.raises(ValueError, match="outside the modelled track"):
+        TrackBridgeInteraction(replace(m.tb, expansion_devices_m=(-5000.0,)))

@@ -31,8 +31,10 @@ that does not converge is halved, down to a limit, and then raises
 :class:`InteractionError` with the stage, the load fraction and the residual.
 
 SI inside: N, m, degC. The rail's own thermal stress ``-E alpha dT_rail`` of continuous
-rail (no expansion device) is uniform and reported separately by the rail check; a rail
-temperature change is applied here only to show it produces no interaction force.
+rail is uniform and reported separately by the rail check: a rail temperature change
+produces interaction only where a rail expansion device (``expansion_devices_m``) cuts
+the rail. There the rail's free end breathes over the length its resistance needs to
+build up ``E A alpha dT``.
 """
 from __future__ import annotations
 
@@ -150,6 +152,9 @@ class TrackBridge:
         Embankment length modelled on each side.
     element_m : float, m
         Target element length.
+    expansion_devices_m : tuple of float, m
+        Rail expansion devices: the rail element at each is cut (it passes no axial
+        force), so the rail's own temperature change loads the track there.
     """
 
     decks: tuple
@@ -159,6 +164,7 @@ class TrackBridge:
     embankment_resistance: TrackResistance
     embankment_m: float = 300.0
     element_m: float = 0.5
+    expansion_devices_m: tuple = ()
 
     def __post_init__(self):
         if not self.decks:
@@ -224,7 +230,9 @@ class InteractionResult:
     """Outputs of a solved state (SI).
 
     ``x_m`` rail nodes; ``rail_force_N`` per rail element (at ``x_elem_m``, tension
-    positive, the interaction part: the rail's own thermal force excluded);
+    positive): the axial force ``EA (u' - alpha dT_rail)``, so with a rail temperature
+    change it includes the restrained rail's ``-EA alpha dT_rail`` (zero at an expansion
+    device);
     ``spring_force_N`` per rail node (the resistance's force on the rail, +x);
     ``slipping`` per node (any of its springs on its plateau);
     ``deck_top_disp_m`` per rail node on a deck (nan elsewhere); ``support_force_N``
@@ -257,6 +265,7 @@ class _Mesh:
     s_len: np.ndarray              # per spring: its length of track (m)
     s_deck: np.ndarray             # per spring: the deck it holds (-1: the embankment)
     D: sp.csr_matrix               # (n_springs, n_dof): rail minus deck top (or ground)
+    rail_cut: np.ndarray = None    # (n_rail - 1,) bool: rail elements cut by an expansion device
 
 
 def _grid(a: float, b: float, h: float) -> np.ndarray:
@@ -344,8 +353,9 @@ def _mesh(tb: TrackBridge) -> _Mesh:
                 add(o + 3 * m, o + 3 * m, sup.longitudinal_N_m)
             if sup.vertical:
                 fixed.append(o + 3 * m + 1)
+    cut = _rail_cuts(x, tb.expansion_devices_m)
     K = (sp.csr_matrix((vals, (rows, cols)), shape=(n_dof, n_dof))
-         + sp.block_diag([_rail_bars(x, tb.rail_EA_N), sp.csr_matrix((n_dof - n, n_dof - n))]))
+         + sp.block_diag([_rail_bars(x, tb.rail_EA_N, cut), sp.csr_matrix((n_dof - n, n_dof - n))]))
     K = K.tocsr()
     # deck top under each rail node on a deck: u - e theta
     tr, tc, tv = [], [], []
@@ -369,7 +379,7 @@ def _mesh(tb: TrackBridge) -> _Mesh:
                 Dv.append(-v)
     D = sp.csr_matrix((Dv, (Dr, Dc)), shape=(ns, n_dof))
     return _Mesh(x, deck_of, deck_nodes, deck_dof0, n_dof, np.array(sorted(set(fixed))), K,
-                 top, node, L, deck, D)
+                 top, node, L, deck, D, cut)
 
 
 class TrackBridgeInteraction:
@@ -403,8 +413,12 @@ class TrackBridgeInteraction:
         take it) and braking over the train."""
         x = self.mesh.x
         Nr = self.rail_EA_N * self.rail_alpha * ld.rail_dT
-        f[0] -= Nr
-        f[x.size - 1] += Nr
+        if Nr:
+            # each bar's free strain as its end loads (they cancel along a continuous
+            # rail: the fixed far ends and an expansion device's free ends take them)
+            on = ~self.mesh.rail_cut
+            np.add.at(f, np.flatnonzero(on), -Nr)
+            np.add.at(f, np.flatnonzero(on) + 1, Nr)
         if ld.train_m is not None and ld.braking:
             f[:x.size] += ld.braking * _overlap(x, *ld.train_m)
 
@@ -421,6 +435,7 @@ class TrackBridgeInteraction:
         np.logical_or.at(slipping, m.s_node, sl)
         ur = st.u[:n]
         N = self.rail_EA_N * (np.diff(ur) / np.diff(m.x) - self.rail_alpha * st.rail_dT)
+        N[m.rail_cut] = 0.0                         # an expansion device passes none
         return fs, N, ur, on_rail, slipping
 
     # -------------------------------------------------------------- loads
@@ -526,6 +541,7 @@ class FrameInteraction(TrackBridgeInteraction):
     coefficient, the train's vertical load) are the FE frame's load vectors.
     ``joints_m``: positions where the deck line is discontinuous (an approach span's
     end on its pier): the rail there holds each side separately.
+    ``expansion_devices_m``: rail expansion devices (see :class:`TrackBridge`).
     :meth:`frame_displacement` gives the FE frame's free dofs in a state (pier tops,
     bearings).
     """
@@ -533,7 +549,8 @@ class FrameInteraction(TrackBridgeInteraction):
     def __init__(self, fe, *, length_m: float, rail_offset_m=(0.0, 0.0, 0.0),
                  joints_m=(), rail_EA_N: float, rail_alpha_1_degC: float,
                  deck_resistance: TrackResistance, embankment_resistance: TrackResistance,
-                 embankment_m: float = 300.0, element_m: float = 1.0, deck_line: str = "deck"):
+                 embankment_m: float = 300.0, element_m: float = 1.0, deck_line: str = "deck",
+                 expansion_devices_m=()):
         if not (length_m > 0 and element_m > 0 and embankment_m > 0 and rail_EA_N > 0):
             raise ValueError("FrameInteraction: length_m, element_m, embankment_m and "
                              "rail_EA_N must be > 0")
@@ -557,7 +574,8 @@ class FrameInteraction(TrackBridgeInteraction):
             rows.append(fe.point_matrix(deck_line, xs, self.rail_offset)[0])
         T = sp.vstack(rows).tocsr()
         n_f = fe.n_dof
-        K = sp.block_diag([_rail_bars(x, rail_EA_N), sp.csr_matrix(fe.K)]).tocsr()
+        cut = _rail_cuts(x, expansion_devices_m)
+        K = sp.block_diag([_rail_bars(x, rail_EA_N, cut), sp.csr_matrix(fe.K)]).tocsr()
         ns_all = node.size
         B = sp.csr_matrix((np.ones(ns_all), (np.arange(ns_all), node)), shape=(ns_all, n))
         sel = sp.csr_matrix((np.ones(on.size), (on, np.arange(on.size))), shape=(ns_all, on.size))
@@ -568,7 +586,7 @@ class FrameInteraction(TrackBridgeInteraction):
         self._unit_dT = None
         self._vertical_key, self._vertical = None, None
         mesh = _Mesh(x, deck_of, [], [], n + n_f, np.array([0, n - 1]), K,
-                     sp.csr_matrix((n, n + n_f)), node, L, part, D)
+                     sp.csr_matrix((n, n + n_f)), node, L, part, D, cut)
         self._setup(mesh, rail_EA_N, rail_alpha_1_degC, deck_resistance, embankment_resistance)
 
     def _frame_load(self, ld) -> np.ndarray:
@@ -626,9 +644,25 @@ class FrameInteraction(TrackBridgeInteraction):
                                  slipping, top, [], [])
 
 
-def _rail_bars(x: np.ndarray, EA: float) -> sp.csr_matrix:
-    """Stiffness of the rail as linear bars between the nodes ``x``."""
+def _rail_cuts(x: np.ndarray, devices_m) -> np.ndarray:
+    """The rail element holding each expansion device (its rail is cut there: the
+    device passes no axial force), as a mask over the elements."""
+    cut = np.zeros(x.size - 1, bool)
+    mid = 0.5 * (x[1:] + x[:-1])
+    for xd in devices_m:
+        if not x[0] < xd < x[-1]:
+            raise ValueError(f"expansion device at {xd:g} m: outside the modelled track "
+                             f"({x[0]:g} to {x[-1]:g} m)")
+        cut[int(np.argmin(np.abs(mid - xd)))] = True
+    return cut
+
+
+def _rail_bars(x: np.ndarray, EA: float, cut: np.ndarray | None = None) -> sp.csr_matrix:
+    """Stiffness of the rail as linear bars between the nodes ``x`` (none where
+    ``cut``)."""
     k = EA / np.diff(x)
+    if cut is not None:
+        k = np.where(cut, 0.0, k)
     n = x.size
     main = np.zeros(n)
     main[:-1] += k
