@@ -423,7 +423,7 @@ class TrackBridgeInteraction:
             f[:x.size] += ld.braking * _overlap(x, *ld.train_m)
 
     def _rail_result(self, st: InteractionState):
-        """Rail forces (interaction part), spring forces on the rail and slipping, per
+        """Rail axial forces, spring forces on the rail and slipping, per
         element and node."""
         m = self.mesh
         delta = self.D @ st.u
