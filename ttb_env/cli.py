@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import os
 import sys
 from pathlib import Path
 
@@ -85,16 +86,42 @@ def cmd_modes(args) -> int:
     return 0
 
 
+def _output_dir(value: str | None, option: str) -> Path | None:
+    """An output directory option checked before any work: it may exist as a directory
+    or be creatable in a writable one."""
+    if not value:
+        return None
+    path = Path(value)
+    if path.exists() and not path.is_dir():
+        raise OptionError(f"{option} = {value}: exists and is not a directory (the results "
+                          "go into a directory, created if missing)")
+    anc = path
+    while not anc.exists() and anc != anc.parent:
+        anc = anc.parent
+    if not (anc.is_dir() and os.access(anc, os.W_OK | os.X_OK)):
+        raise OptionError(f"{option} = {value}: cannot be created or written ({anc} is not a "
+                          "writable directory)")
+    return path
+
+
 def cmd_run(args) -> int:
     from .simulation import run_bridge, run_train
+    from .solver.newmark import Interrupted
 
     overrides = list(args.overrides)
     if args.solver:
         overrides.append(f"solver.kind='{args.solver}'")
     scen = load(args.scenario, overrides)       # validation happens before any output
+    _output_dir(args.out, "--out")
+    if args.plot and not args.out:
+        _output_dir("ttb-plots", "--plot (into ./ttb-plots)")
     progress = not args.quiet
     if scen.train.enabled:
-        return _run_train(args, scen, run_train(scen, progress=progress))
+        try:
+            run = run_train(scen, progress=progress)
+        except Interrupted as exc:
+            return _interrupted(args, exc)
+        return _run_train(args, scen, run)
     run = run_bridge(scen, progress=progress)
     out = Path(args.out) if args.out else None
     if out is not None:
@@ -365,6 +392,25 @@ def cmd_contact(args) -> int:
     return 0
 
 
+def _interrupted(args, exc) -> int:
+    """Ctrl-C during a train run: exit 130; what was computed goes where --out asks,
+    its summary marked partial."""
+    run = exc.run
+    if run is None:
+        print("ttb: interrupted before the first step; nothing written", file=sys.stderr)
+        return 130
+    t = float(run.result.time_s[-1])
+    if args.out:
+        from .output import write_train_histories
+        write_train_histories(run.result, Path(args.out), run.summary)
+        print(f"ttb: interrupted at t = {t:.3f} s; the histories up to it are in {args.out} "
+              "(summary.json: \"partial\": true)", file=sys.stderr)
+    else:
+        print(f"ttb: interrupted at t = {t:.3f} s (give --out DIR to keep what was computed)",
+              file=sys.stderr)
+    return 130
+
+
 def _run_train(args, scen, run) -> int:
     out = Path(args.out) if args.out else None
     if out is not None:
@@ -523,6 +569,15 @@ def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
+    except BrokenPipeError:
+        # the reader closed stdout (| head): end quietly, without a second error when
+        # Python flushes stdout on exit
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        return 1
+    except KeyboardInterrupt:
+        print("ttb: interrupted", file=sys.stderr)
+        return 130
     except ScenarioError as exc:
         print(f"ttb: scenario error: {exc}", file=sys.stderr)
         return 2

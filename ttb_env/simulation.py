@@ -509,16 +509,36 @@ def _support_info(sup) -> dict:
 def run_train(s: Scenario, solver: str | None = None, progress: bool = False,
               built: tuple | None = None) -> TrainRun:
     """Run a train over the bridge (``train.enabled = true``); ``built`` as in
-    :func:`compile_train` (a model shared by runs of the same :func:`model_key`)."""
-    from .safety import Limits, train_summary
+    :func:`compile_train` (a model shared by runs of the same :func:`model_key`).
+    Ctrl-C raises :class:`~ttb_env.solver.newmark.Interrupted` whose ``run`` holds the
+    partial run (its summary marked ``"partial": true``)."""
     from .solver.engine import simulate
+    from .solver.newmark import Interrupted
 
     if not s.train.enabled:
         raise ScenarioError("train.enabled = false: use run_bridge for a bridge-only run")
+
     t0 = time.perf_counter()
     cb, model, ex, state, n_steps = compile_train(s, solver, progress, built)
     t_build = time.perf_counter() - t0
-    res = simulate(model, ex, state, n_steps, progress=progress)
+    try:
+        res = simulate(model, ex, state, n_steps, progress=progress)
+    except Interrupted as exc:
+        if exc.result is not None:
+            # what was computed up to Ctrl-C, summarised and marked partial
+            exc.run = _train_run(s, cb, model, state, exc.result, t_build, progress,
+                                 rail_check=False)
+            exc.run.summary["partial"] = True
+        raise
+    return _train_run(s, cb, model, state, res, t_build, progress)
+
+
+def _train_run(s: Scenario, cb, model, state, res, t_build: float, progress: bool,
+               rail_check: bool = True) -> "TrainRun":
+    """The :class:`TrainRun` of a simulated result: its summary (indices against the
+    scenario's limits, coupling diagnostics, bridge peaks, the rail check)."""
+    from .safety import Limits, train_summary
+
     sf = s.safety
     limits = Limits(sf.derailment_limit, sf.unloading_limit, sf.axle_force_alpha,
                     sf.carbody_vertical_limit_m_s2, sf.carbody_lateral_limit_m_s2, sf.sperling_limit,
@@ -545,7 +565,7 @@ def run_train(s: Scenario, solver: str | None = None, progress: bool = False,
         summary["train"]["exceedances"]["derailment_coefficient"]["exceeded"] = True
     if state.t_impact is not None:
         summary["event"]["impact_time_s"] = float(state.t_impact)
-    if s.rail_check.enabled:
+    if rail_check and s.rail_check.enabled:
         from .safety.rail_check import rail_check
         with stage("rail check (track-bridge interaction)", progress):
             summary["rail_check"] = rail_check(s, cb, model.train, res)

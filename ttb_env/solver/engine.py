@@ -46,7 +46,7 @@ from ..progress import steps as progress_steps
 from . import compiled as cc
 from .excitation import Excitation
 from .model import MAX_HALVINGS, Model
-from .newmark import DivergenceError, WheelsetOffTable
+from .newmark import DivergenceError, Interrupted, WheelsetOffTable
 from .result import TrainResult
 from .state import State
 
@@ -181,7 +181,9 @@ def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *
     from none, so a run depends only on the model, excitation and start).
 
     A derailment (a wheelset off its contact table) ends the run and is reported in
-    ``TrainResult.derailment`` with what was computed up to it.
+    ``TrainResult.derailment`` with what was computed up to it. Ctrl-C raises
+    :class:`~ttb_env.solver.newmark.Interrupted` (a ``KeyboardInterrupt``) carrying the
+    partial result.
     """
     if n_steps < 1:
         raise ValueError(f"n_steps = {n_steps}: must be >= 1")
@@ -191,34 +193,43 @@ def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *
     rec = Records.empty(model, n_rows)
     chunk = max(1, min(n_steps, 500))
     derailment = None
+    interrupted = False
     done = 0
     tick = perf_counter()
-    for _ in progress_steps((n_steps + chunk - 1) // chunk, f"train-bridge ({model.kind})", progress,
-                            block=chunk, total=n_steps):
-        m = min(chunk, n_steps - done)
-        try:
-            _steps(model, ex, state, done, done + m, n_steps - 1, rec, every, 0.0)
-        except WheelsetOffTable as exc:
-            # a result, not a failure: keep what was computed up to the derailment
-            derailment = {"time_s": exc.time_s, "wheelset": exc.wheelset,
-                          "head_x_m": state.head_x_m, "message": str(exc)}
-            break
-        done += m
+    try:
+        for _ in progress_steps((n_steps + chunk - 1) // chunk, f"train-bridge ({model.kind})",
+                                progress, block=chunk, total=n_steps):
+            m = min(chunk, n_steps - done)
+            try:
+                _steps(model, ex, state, done, done + m, n_steps - 1, rec, every, 0.0)
+            except WheelsetOffTable as exc:
+                # a result, not a failure: keep what was computed up to the derailment
+                derailment = {"time_s": exc.time_s, "wheelset": exc.wheelset,
+                              "head_x_m": state.head_x_m, "message": str(exc)}
+                break
+            done += m
+    except KeyboardInterrupt:
+        interrupted = True                  # raised below, with what was computed
     wall = perf_counter() - tick
     rows = _rows_written(rec, state)
     if rows == 0:
+        if interrupted:
+            raise Interrupted(None) from None
         raise DivergenceError(derailment["message"] if derailment else "no step was computed")
     r = Records(*(a[:rows] for a in rec.args()))
     d = state.diagnostics
     ns = len(model.sensors.names)
     tsv = r.tsv
-    return TrainResult(tsv[:, 0].copy(), tsv[:, 1].copy(), tsv[:, 2].copy(), r.Q, r.Y, model.veh.Q0,
+    result = TrainResult(tsv[:, 0].copy(), tsv[:, 1].copy(), tsv[:, 2].copy(), r.Q, r.Y, model.veh.Q0,
                        r.carbody_acc, r.wheelset_lateral, model.veh.ws_offsets, model.sensors.names,
                        r.sensor_disp.reshape(rows, ns, 3), r.sensor_acc.reshape(rows, ns, 3),
                        r.impact_N, model.kind, d.max_iterations, d.max_force_residual_N,
                        model.bridge_length_m, derailment, d.unconverged_steps, d.tangent_updates,
                        d.halved_steps, model.train.coach_x[:, None] + model.veh.carbody_x,
                        model.veh.ws_coach, wall_time_s=wall)
+    if interrupted:
+        raise Interrupted(result) from None
+    return result
 
 
 def _rows_written(rec: Records, state: State) -> int:

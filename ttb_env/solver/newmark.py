@@ -15,6 +15,18 @@ class DivergenceError(RuntimeError):
     """The integration produced non-finite or runaway values."""
 
 
+class Interrupted(KeyboardInterrupt):
+    """A coupled run stopped by Ctrl-C. It is still a ``KeyboardInterrupt``, so whoever
+    does not ask for it stops as before. ``result`` holds what was computed up to it (a
+    partial :class:`~ttb_env.solver.result.TrainResult`, or None), and ``run`` may hold
+    its summary (a partial ``TrainRun``)."""
+
+    def __init__(self, result=None):
+        super().__init__("interrupted")
+        self.result = result
+        self.run = None
+
+
 class WheelsetOffTable(DivergenceError):
     """A wheelset left the lateral range of the contact table (flange climbing): the
     coupled simulation records a derailment and stops there."""

@@ -1,0 +1,81 @@
+"""What a user meets at the command line, run as they would (subprocesses): an output
+path that cannot be written is refused before any work, Ctrl-C ends a run with exit 130
+and keeps what was computed, and a closed stdout ends quietly (issue 23)."""
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+TTB = [sys.executable, "-m", "ttb_env.cli"]
+SHORT = ["--set", "train.n_coaches=1"]
+
+
+def _ttb(*args, **kw):
+    return subprocess.run([*TTB, *args], capture_output=True, text=True, timeout=600, **kw)
+
+
+def test_an_output_path_that_is_a_file_is_refused_before_the_run(tmp_path):
+    f = tmp_path / "taken"
+    f.write_text("x")
+    t0 = time.perf_counter()
+    r = _ttb("run", "sea-bridge-ship-impact", "--out", str(f), *SHORT)
+    assert r.returncode == 2
+    assert "--out" in r.stderr and "not a directory" in r.stderr and "Traceback" not in r.stderr
+    assert time.perf_counter() - t0 < 60 and f.read_text() == "x"      # no run, nothing written
+
+
+def test_an_output_path_in_a_read_only_directory_is_refused(tmp_path):
+    if os.geteuid() == 0:
+        pytest.skip("root writes into read-only directories")
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(0o500)
+    try:
+        r = _ttb("run", "sea-bridge-ship-impact", "--out", str(ro / "out"), *SHORT)
+    finally:
+        ro.chmod(0o700)
+    assert r.returncode == 2 and "cannot be created or written" in r.stderr
+
+
+def test_ctrl_c_ends_a_run_with_130_and_keeps_what_was_computed(tmp_path):
+    # case A at 40 km/h (the coupled run takes several seconds): interrupted 2 s after
+    # its last build stage, in the middle of the coupled run
+    out = tmp_path / "run"
+    p = subprocess.Popen([*TTB, "run", "sea-bridge-ship-impact", "--out", str(out), "--set",
+                          "train.speed_kmh=40"],
+                         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    err = ""
+    t0 = time.perf_counter()
+    while time.perf_counter() - t0 < 300:
+        line = p.stderr.readline()
+        err += line
+        if line.startswith("ttb: track irregularity sample:") or p.poll() is not None:
+            break
+    time.sleep(2.0)
+    p.send_signal(signal.SIGINT)
+    _, rest = p.communicate(timeout=120)
+    err += rest
+    assert p.returncode == 130, err
+    assert "Traceback" not in err, err
+    assert "interrupted at t =" in err, err
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["partial"] is True
+    assert summary["simulated_time_s"] < 60.0          # it stopped before the end (64 s)
+    assert (out / "train_histories.npz").stat().st_size > 0
+
+
+def test_a_closed_stdout_ends_quietly():
+    p = subprocess.Popen([*TTB, "scenarios", "--keys"], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    p.stdout.readline()
+    p.stdout.close()                                     # as `| head -1` does
+    err = p.stderr.read()
+    p.wait(timeout=60)
+    assert "Traceback" not in err and "BrokenPipe" not in err
