@@ -35,9 +35,20 @@ def _design(args):
                   args.design_seed, fixed, seeds)
 
 
+def _positive(args, *names: str) -> None:
+    """Integer options that must be at least 1 when given, refused before any work."""
+    from ttb_env.cli import OptionError
+
+    for name in names:
+        v = getattr(args, name.lstrip("-").replace("-", "_"), None)
+        if v is not None and v < 1:
+            raise OptionError(f"{name} = {v}: must be at least 1")
+
+
 def cmd_sweep(args) -> int:
     from .campaign import CampaignInterrupted, dask_executor, run_campaign
 
+    _positive(args, "--workers", "--chunk-size", "--lhs", "--sobol")
     design = _design(args)
     if args.dry_run:
         out = {"n_points": len(design), "design": design.to_dict(), "points": list(design.points)}

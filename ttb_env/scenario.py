@@ -1153,8 +1153,11 @@ def load(name_or_path: str | Path, overrides: typing.Iterable[str] = ()) -> Scen
     name_or_path : str or Path
         A bundled scenario name (see :func:`bundled_scenarios`) or a TOML file path.
     overrides : iterable of str
-        ``dotted.key=value`` items applied before validation.
+        ``dotted.key=value`` items applied before validation (a single string is one
+        item).
     """
+    if isinstance(overrides, str):
+        overrides = [overrides]
     data, path = read_raw(name_or_path)
     data = apply_overrides(data, overrides)
     scen = validate(data)

@@ -369,6 +369,12 @@ def build_train_model(s: Scenario, solver: str | None = None, progress: bool = F
 
     with stage(f"bridge model ({solver or s.solver.kind} order)", progress):
         cb = compile_bridge(s, solver)
+    from .vehicle.parameters import TRAINS
+
+    n_max = len(TRAINS[s.train.consist])
+    if s.train.n_coaches > n_max:
+        raise ScenarioError(f"train.n_coaches = {s.train.n_coaches}: the '{s.train.consist}' "
+                            f"train has {n_max} coaches (0 = all)")
     train = build_train(s.train.consist, s.train.n_coaches or None)
     radii = {c.params.wheel_radius for c in train.coaches}
     if len(radii) != 1:

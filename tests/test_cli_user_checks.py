@@ -1,6 +1,7 @@
-"""What a user meets at the command line, run as they would (subprocesses): an output
-path that cannot be written is refused before any work, Ctrl-C ends a run with exit 130
-and keeps what was computed, and a closed stdout ends quietly (issue 23)."""
+"""What a user meets at the command line, run as they would (subprocesses; issue 23):
+an output path that cannot be written and out-of-range options are refused before any
+work with the option named, Ctrl-C ends a run with exit 130 and keeps what was
+computed, and a closed stdout ends quietly."""
 from __future__ import annotations
 
 import json
@@ -79,3 +80,27 @@ def test_a_closed_stdout_ends_quietly():
     err = p.stderr.read()
     p.wait(timeout=60)
     assert "Traceback" not in err and "BrokenPipe" not in err
+
+
+@pytest.mark.parametrize("args, option", [
+    (["--grid", "train.speed_kmh=100:200:2", "--workers", "-3"], "--workers = -3"),
+    (["--grid", "train.speed_kmh=100:200:2", "--workers", "0"], "--workers = 0"),
+    (["--grid", "train.speed_kmh=100:200:2", "--chunk-size", "0"], "--chunk-size = 0"),
+    (["--grid", "train.speed_kmh=100:200:2", "--chunk-size", "-1"], "--chunk-size = -1"),
+    (["--lhs", "0", "--vary", "train.speed_kmh=100:200"], "--lhs = 0"),
+])
+def test_sweep_options_are_checked_before_any_work(tmp_path, args, option):
+    r = _ttb("sweep", "sea-bridge-ship-impact", *args, "--store", str(tmp_path / "s"))
+    assert r.returncode == 2 and option in r.stderr and "must be at least 1" in r.stderr
+    assert "Traceback" not in r.stderr and not (tmp_path / "s").exists()
+
+
+def test_more_coaches_than_the_train_has_is_refused():
+    r = _ttb("run", "sea-bridge-ship-impact", "--set", "train.n_coaches=20")
+    assert r.returncode == 2 and "train.n_coaches = 20" in r.stderr and "8 coaches" in r.stderr
+
+
+def test_load_takes_one_override_as_a_string():
+    from ttb_env.scenario import load
+
+    assert load("sea-bridge-ship-impact", "train.speed_kmh=120").train.speed_kmh == 120.0
