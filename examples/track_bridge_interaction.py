@@ -23,6 +23,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ttb_env.safety.rail_check import deck_joints
 from ttb_env.safety.rail_stress import RAILS
 from ttb_env.track.interaction import (DeckSupport, FrameInteraction, InteractionDeck,
                                        StageLoads, TrackBridge, TrackBridgeInteraction,
@@ -72,9 +73,8 @@ def case_b(out: Path) -> None:
 
     s = load("rigid-frame-pier-thermal")
     cb = compile_bridge(s, "full")
-    xs, rf = s.bridge.support_x_m, s.bridge.rigid_frame
-    a, z = rf.main_girder_supports
-    joints = [xs[k] for k in range(1, len(xs) - 1) if not a < k < z]
+    rf = s.bridge.rigid_frame
+    joints = deck_joints(cb.fe)                 # the approach spans' ends
     rail = RAILS["CHN60"]
     m = FrameInteraction(cb.fe, length_m=s.bridge.length_m,
                          rail_offset_m=(0.0, s.track.lateral_offset_m, s.track.rail_height_m),

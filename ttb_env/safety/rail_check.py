@@ -111,7 +111,8 @@ def rail_check(s, cb, train, res) -> dict:
             top_train[k] = max(top_train[k], abs(uk - top0[k]))
     # the dynamic bending: the run's wheel loads, the rail on its pads
     EI = rail.E_Pa * rail.I_m4
-    k_f = tr.support.pad_vertical_stiffness_MN_m * 1e6 / rc.fastener_spacing_m
+    k_pad = tr.support.pad_vertical_stiffness_MN_m * 1e6         # per fastener
+    k_f = k_pad / rc.fastener_spacing_m                           # per metre of rail
     x = np.asarray(res.ws_offsets, float)
     Q = np.asarray(res.Q, float)                                   # (n_t, n_ws, 2)
     pos = res.head_x_m[:, None] + x[None, :]
@@ -123,7 +124,6 @@ def rail_check(s, cb, train, res) -> dict:
     # the fastener uplift: the rail lifts where the deflection under the wheels turns
     # negative (between the bogies and beyond the train); every 5th recorded step, on a
     # 0.25 m grid along the train and 10 m beyond it, over the bridge
-    k_pad = tr.support.pad_vertical_stiffness_MN_m * 1e6
     xe = np.arange(x.min() - 10.0, x.max() + 10.0 + 1e-9, 0.25)
     Dw = rail_deflection_under_wheels(xe, x, np.eye(x.size), EI, k_f).T   # (n_ws, n_e)
     rows_t = slice(None, None, 5)
@@ -131,10 +131,8 @@ def rail_check(s, cb, train, res) -> dict:
     on_e = (pos_e >= 0.0) & (pos_e <= L)
     uplift = max(float(np.where(on_e, -(Q[rows_t, :, side] @ Dw), 0.0).max())
                  for side in range(2))
-    check = rail_stress_check(rail=rail, grade=rc.grade, moment_Nm=moment,
-                              rail_dT_degC=rail_temperature_change(rc.rail_max_degC,
-                                                                   rc.rail_min_degC,
-                                                                   rc.locking_degC),
+    rail_dT = rail_temperature_change(rc.rail_max_degC, rc.rail_min_degC, rc.locking_degC)
+    check = rail_stress_check(rail=rail, grade=rc.grade, moment_Nm=moment, rail_dT_degC=rail_dT,
                               interaction_force_N=0.5 * float(np.abs(r0.rail_force_N).max()),
                               braking_force_N=0.5 * braking_N,
                               additional_MPa=0.5 * vertical_N / rail.area_m2 / 1e6)
@@ -150,9 +148,7 @@ def rail_check(s, cb, train, res) -> dict:
             "fastener_uplift_kN": k_pad * max(uplift, 0.0) / 1e3,
             "not_included": dict(NOT_INCLUDED),
             "inputs": {"rail": rc.rail, "grade": rc.grade, "deck_delta_T_degC": rc.deck_delta_T_degC,
-                       "rail_delta_T_degC": rail_temperature_change(rc.rail_max_degC,
-                                                                    rc.rail_min_degC,
-                                                                    rc.locking_degC),
+                       "rail_delta_T_degC": rail_dT,
                        "deck_resistance_kN_m": fasteners.unloaded_N_m / 1e3,
                        "braking_kN_m": q_brake / 1e3, "train_weight_kN_m": weight / 1e3,
                        "train_length_m": length, "winkler_beta_1_m": winkler_beta(EI, k_f),

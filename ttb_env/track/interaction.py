@@ -247,7 +247,6 @@ class InteractionResult:
     deck_top_disp_m: np.ndarray
     deck_disp_m: list
     support_force_N: list
-    iterations: int = 0
 
 
 # ---------------------------------------------------------------------- assembly
@@ -297,6 +296,17 @@ def _springs_of(x: np.ndarray, extents: list) -> tuple[np.ndarray, np.ndarray, n
     return uniq // n_ext, length, uniq % n_ext - 1
 
 
+def _elongations(node: np.ndarray, deck: np.ndarray, n_dof: int, top_rows) -> sp.csr_matrix:
+    """(n_springs, n_dof): each spring's elongation, its rail node's displacement minus,
+    for a spring on a deck, the deck top under it (``top_rows``: one row per spring on a
+    deck, in spring order; the embankment's springs hold to the ground)."""
+    ns = node.size
+    B = sp.csr_matrix((np.ones(ns), (np.arange(ns), node)), shape=(ns, n_dof))
+    on = np.flatnonzero(deck >= 0)
+    sel = sp.csr_matrix((np.ones(on.size), (on, np.arange(on.size))), shape=(ns, on.size))
+    return (B - sel @ sp.csr_matrix(top_rows)).tocsr()
+
+
 def _mesh(tb: TrackBridge) -> _Mesh:
     h = tb.element_m
     x1 = tb.decks[-1].x1_m + tb.embankment_m
@@ -312,7 +322,6 @@ def _mesh(tb: TrackBridge) -> _Mesh:
     pts += list(_grid(cursor, x1, h)[1:])
     x = np.array(pts)
     n = x.size
-    dx = np.diff(x)
     deck_of = np.full(n, -1)
     deck_nodes, deck_dof0 = [], []
     n_dof = n
@@ -367,17 +376,7 @@ def _mesh(tb: TrackBridge) -> _Mesh:
             tv += [1.0, -d.rail_arm_m]
     top = sp.csr_matrix((tv, (tr, tc)), shape=(n, n_dof))
     node, L, deck = _springs_of(x, [(d.x0_m, d.x1_m) for d in tb.decks])
-    ns = node.size
-    Dr, Dc, Dv = list(range(ns)), list(node), [1.0] * ns
-    top_c = top.tocsr()
-    for j in range(ns):
-        if deck[j] >= 0:
-            row = top_c.getrow(node[j])
-            for c, v in zip(row.indices, row.data):
-                Dr.append(j)
-                Dc.append(c)
-                Dv.append(-v)
-    D = sp.csr_matrix((Dv, (Dr, Dc)), shape=(ns, n_dof))
+    D = _elongations(node, deck, n_dof, top[node[deck >= 0]])
     return _Mesh(x, deck_of, deck_nodes, deck_dof0, n_dof, np.array(sorted(set(fixed))), K,
                  top, node, L, deck, D, cut)
 
@@ -493,18 +492,17 @@ class TrackBridgeInteraction:
         return f + fx, kt + kx, s_new, sx_new, slipping | sl_x
 
     def _solve_increment(self, st: InteractionState, target: InteractionState, tol_N: float,
-                         max_iter: int) -> tuple[InteractionState, int]:
+                         max_iter: int) -> InteractionState:
         F = self._load_vector(target)
         u = st.u.copy()
         fr = self.free
-        it = 0
         for it in range(1, max_iter + 1):
             delta = self.D @ u
             fs, kt, s_new, sx_new, _ = self._springs(delta, st.slip, st.slip_extra, target.loaded)
             r = self.mesh.K @ u + self.D.T @ fs - F
             res = np.abs(r[fr]).max()
             if res < tol_N and it > 1:
-                return replace(target, u=u, slip=s_new, slip_extra=sx_new), it
+                return replace(target, u=u, slip=s_new, slip_extra=sx_new)
             Kt = (self.mesh.K + self.D.T @ sp.diags(kt) @ self.D).tocsc()
             du = sla.spsolve(Kt[fr][:, fr], -r[fr])
             u[fr] += du
@@ -576,10 +574,7 @@ class FrameInteraction(TrackBridgeInteraction):
         n_f = fe.n_dof
         cut = _rail_cuts(x, expansion_devices_m)
         K = sp.block_diag([_rail_bars(x, rail_EA_N, cut), sp.csr_matrix(fe.K)]).tocsr()
-        ns_all = node.size
-        B = sp.csr_matrix((np.ones(ns_all), (np.arange(ns_all), node)), shape=(ns_all, n))
-        sel = sp.csr_matrix((np.ones(on.size), (on, np.arange(on.size))), shape=(ns_all, on.size))
-        D = sp.hstack([B, -(sel @ T)]).tocsr()
+        D = _elongations(node, part, n + n_f, sp.hstack([sp.csr_matrix((on.size, n)), T]))
         deck_of = np.full(n, -1)
         deck_of[node[on]] = part[on]
         self._on, self._T = on, T
@@ -730,7 +725,7 @@ def solve_stage(model: TrackBridgeInteraction, state: InteractionState, loads: S
         tgt = replace(st, deck_dT=base[0] + frac * add[0], rail_dT=base[1] + frac * add[1],
                       vertical=base[2] + frac * add[2], braking=base[3] + frac * add[3])
         try:
-            st, _ = model._solve_increment(st, tgt, tol_N, max_iter)
+            st = model._solve_increment(st, tgt, tol_N, max_iter)
         except _NotConverged as exc:
             step /= 2.0
             if step < min_fraction:
