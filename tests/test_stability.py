@@ -8,12 +8,15 @@ import numpy as np
 import pytest
 
 from ttb_env.contact import ContactTable, Materials, cone_wheel, contact_table, rail_60e1
+from ttb_env.contact.conicity import equivalent_conicity
+from ttb_env.contact.pairs import named_table
 from ttb_env.vehicle.model import CoachModel
 from ttb_env.vehicle.stability import LinearStability, linearise_contact
 
 M_W, I_W, I_SPIN = 1500.0, 700.0, 100.0          # wheelset mass, yaw and spin inertia
 R0, E0, LAM = 0.45, 0.75, 0.15                   # rolling radius, half contact base, cone
 Q0 = 60e3                                        # static wheel load, N
+PAIRS_USED = ("new", "new-0.05", "worn", "mbench")   # every pair a scenario or check runs
 
 
 def _ideal_cone_table(lam=LAM, y_max=0.01, dy=2e-5) -> ContactTable:
@@ -82,7 +85,10 @@ def test_restrained_wheelset_critical_speed_matches_closed_form(k_y, k_psi):
     f11, f22 = lin.info["f11_N"], lin.info["f22_N"]
     assert f11 == pytest.approx(f22)
     # the contact linearisation itself: the textbook coefficients, from the kernel
-    assert lin.info["conicity"] == pytest.approx(LAM, rel=1e-9)
+    # EN 15302's integration on the exact cone: 4e-9 (its Gauss rule on the turning
+    # points' square-root singularity), so 1e-7
+    assert lin.info["conicity"] == pytest.approx(LAM, rel=1e-7)
+    assert lin.info["effective_conicity"] == pytest.approx(LAM, rel=1e-6)
     assert lin.K[0, 4] == pytest.approx(-2 * f22, rel=1e-6)          # 2 f22 psi
     assert lin.K[4, 0] == pytest.approx(2 * f11 * E0 * LAM / R0, rel=1e-6)
     assert lin.C[0, 0] * 30.0 == pytest.approx(2 * f22, rel=1e-6)
@@ -98,13 +104,34 @@ def test_restrained_wheelset_critical_speed_matches_closed_form(k_y, k_psi):
     assert got["mode"] in ("wheelset 1 lateral", "wheelset 1 yaw")
 
 
-def test_quasi_linear_conicity_is_the_first_harmonic_of_the_table():
-    # on a real cone the harmonic linearisation returns the cone; on S1002 the first
-    # harmonic of dr/2 lies close to EN 15302's integration method at the same amplitude
+@pytest.mark.parametrize("pair", PAIRS_USED)
+def test_the_analysis_runs_on_en15302_conicity(pair):
+    # the conicity the linear model embodies, read back from its matrices as a textbook
+    # wheelset model reads it (yaw moment per y over the yaw-rate damping,
+    # 2 f11 b lam / r0 against 2 f11 b^2 / V), equals EN 15302's integration method on
+    # the same pair at the same amplitude. 2 %: the issue's tolerance; the earlier
+    # harmonic of the forces in y alone was 27-67 % off on these pairs.
+    table = named_table(pair)
+    want = equivalent_conicity(table.y, table.delta_r, 3e-3)
+    i0 = int(np.argmin(np.abs(table.y)))
+    b = 0.5 * (table.Yc[i0, 0, 0] - table.Yc[i0, 1, 0])
+    for V in (20.0, 70.0):
+        lin = linearise_contact(table, 60e3, V, amplitude_m=3e-3)
+        got = lin.K[4, 0] * table.r0 * b / (lin.C[4, 4] * V)
+        assert got == pytest.approx(want, rel=0.02)
+        # the lateral creep per yaw angle and the lateral creep damping: one f22
+        assert -lin.K[0, 4] == pytest.approx(lin.C[0, 0] * V, rel=1e-4)
+        assert lin.info["gravitational_stiffness_N_m"] > 0      # centring
+
+
+def test_equivalent_geometry_on_a_real_cone_and_bad_amplitudes():
+    # a real cone wheel on a 1:40 rail: the equivalent geometry's conicity is EN 15302's
+    # and lies within 3 % of the first harmonic of the table's dr/2 (1-3 % apart on
+    # profiles, the two methods' known difference)
     table = contact_table(cone_wheel(0.05), rail_60e1(1 / 40), y_max=0.008, dy=2e-5)
     lin = linearise_contact(table, 60e3, 40.0, amplitude_m=2e-3)
-    assert lin.info["conicity"] == pytest.approx(lin.info["conicity_en15302"], rel=0.03)
-    assert lin.info["gravitational_stiffness_N_m"] > 0      # centring
+    assert lin.info["conicity"] == pytest.approx(table.conicity(2e-3), rel=1e-6)
+    assert lin.info["harmonic_conicity"] == pytest.approx(lin.info["conicity"], rel=0.03)
     with pytest.raises(ValueError, match="amplitude"):
         linearise_contact(table, 60e3, 40.0, amplitude_m=0.02)
     with pytest.raises(ValueError, match="speed"):
@@ -150,20 +177,20 @@ def test_linear_analysis_predicts_the_nonlinear_solver_at_small_amplitude():
         assert crossings / 2 / (t[-1] - 0.5) == pytest.approx(f, rel=0.05)
 
 
-def test_manchester_vehicle_nonlinear_and_linear_critical_speeds_bracket_as_theory_says():
+def test_manchester_vehicle_nonlinear_and_quasi_linear_critical_speeds_agree():
     # subcritical Hopf bifurcation of bogie hunting (S1002 on UIC60 1:40): the limit
-    # cycle exists down to V_nl (ramp-down), a 3 mm perturbation reaches it from
-    # V(y0) >= V_nl, and the centred running loses stability only at the linear critical
-    # speed of the bogie mode, above both (quasi-linear at 1 and 3 mm)
+    # cycle exists down to V_nl (ramp-down) and a 3 mm perturbation reaches it from
+    # V(y0) >= V_nl. The quasi-linear model at amplitude A is the describing-function
+    # approximation of a periodic motion of that amplitude (True, VSD 31 (1999) 176;
+    # Polach, Proc. IMechE F 220 (2006) 13): at the amplitude of each limit cycle of the
+    # ramp-down it goes unstable near that cycle's speed, in the bogie mode, near its
+    # frequency.
     from ttb_env.contact import named_table
     from ttb_env.critical_speed import nonlinear_critical_speed, ramp_down
     from ttb_env.vehicle import COACHES, build_coach
 
     veh = build_coach(COACHES["manchester-benchmark"])
     table = named_table("mbench")
-    v_lin = [LinearStability(veh, table, amplitude_m=a).critical_speed(
-        np.linspace(20.0, 140.0, 25), band_hz=(2.0, 30.0)) for a in (1e-3, 3e-3)]
-    assert all(r["critical_speed_m_s"] is not None and "bogie" in r["mode"] for r in v_lin)
     nl = nonlinear_critical_speed("manchester-benchmark", "mbench", 100 / 3.6, 300 / 3.6,
                                   tol_m_s=1.0)
     v_y0 = nl["critical_speed_m_s"]
@@ -175,4 +202,12 @@ def test_manchester_vehicle_nonlinear_and_linear_critical_speeds_bracket_as_theo
     assert cycle and all(2.0 < r.frequency_hz < 30.0 for r in cycle)   # a bogie mode
     # V_nl <= V(y0) within the ramp's step and the bisection's bracket
     assert v_nl <= v_y0 + step + 1.0
-    assert v_y0 < min(r["critical_speed_m_s"] for r in v_lin)
+    for run in (cycle[0], cycle[-1]):          # the largest and the slowest cycle
+        ql = LinearStability(veh, table, amplitude_m=run.amplitude_m).critical_speed(
+            np.linspace(20.0, 140.0, 25), band_hz=(2.0, 30.0))
+        assert "bogie" in ql["mode"]
+        # 10 %: the first harmonic leaves out the creep saturation, the higher harmonics
+        # and the second patch the cycles load (measured -4.7 % at 1.29 mm, -8.5 % at
+        # 1.05 mm, where the conicity climbs steeply: 0.31 -> 0.36)
+        assert ql["critical_speed_m_s"] == pytest.approx(run.speed_m_s, rel=0.10)
+        assert ql["frequency_hz"] == pytest.approx(run.frequency_hz, rel=0.10)

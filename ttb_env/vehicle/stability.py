@@ -3,33 +3,35 @@ the linear critical speed and the mode that goes unstable.
 
 The vehicle (its assembled ``M``, ``C``, ``K``) is coupled to the rails through the
 wheel-rail forces of each wheelset, linearised about centred running on rigid, level,
-tangent track. The linearisation is that of the solver's own force kernel
-(:func:`~ttb_env.contact.kernel.wheel_rail_forces`: Hertz patches from the contact
-table, Kalker's linear creep coefficients at the patch loads), so the linear model and
-the nonlinear simulation share one physics. The creep law is Kalker's linear theory:
-the kernel runs without the Shen-Hedrick-Elkins saturation (friction taken as
-unlimited), which is the nonlinear model's business (a harmonic linearisation of ``y``
-alone would otherwise saturate the longitudinal creep that, in the real kinematic motion,
-the yaw of the wheelset cancels):
+tangent track. The forces are the solver's own kernel
+(:func:`~ttb_env.contact.kernel.wheel_rail_forces`), so the linear model and the
+nonlinear simulation share one physics, evaluated on the pair's **equivalent linear
+contact geometry** at the amplitude ``y_hat`` (:func:`equivalent_table`): the
+quasi-linear model of railway stability (Wickens, Fundamentals of Rail Vehicle Dynamics,
+2003, ch. 2-4; True, VSD 31 (1999) 176), one consistent linearisation for every column:
 
-| wheelset dof | derivative | how |
-|---|---|---|
-| lateral ``y`` | rolling-radius difference (conicity), contact-angle difference (gravitational stiffness), spin creep, contact shift | harmonic (describing-function) linearisation at the amplitude ``y_hat`` along the rigid-contact path ``z = z0(y)``, ``phi = phi0(y)`` of the table, less the local ``z`` and roll terms |
-| vertical ``z``, roll | Hertz normal stiffness, roll moment of the creep forces | central differences at the centred state |
-| yaw | lateral creep from ``V psi``, the yaw moment of the normal forces | central differences |
-| every rate | creep damping (``~1/V``), normal damping if any | central differences at the run speed |
+| quantity | in the linear model |
+|---|---|
+| rolling-radius difference | ``r_L - r_R = 2 lambda_e y`` with ``lambda_e`` EN 15302's equivalent conicity at ``y_hat`` |
+| contact angles, contact positions, axle roll on the rigid-contact path | first harmonic at ``y_hat`` (the equivalent contact-angle parameter, roll coefficient and contact shift) |
+| Hertz stiffness, ellipse, Kalker's coefficients | at the centred wheelset, one patch per wheel carrying the static load |
+| creep law | Kalker's linear theory (friction unlimited) |
 
-For a profile pair whose rolling-radius difference is linear (a cone) the harmonic
-linearisation is the derivative itself; for real profiles it replaces the slope by the
-first harmonic at ``y_hat`` (EN 15302's harmonic-linearisation method for the
-conicity), the usual quasi-linear model of railway stability (default ``y_hat`` 3 mm,
-the EN 15302 / EN 14363 reference amplitude). The spin angles of the wheelsets enter
-no force, so they are left out of the state (their rates stay in it).
+Every column (``y``, ``z``, roll, yaw and every rate) is then a centred derivative of the
+kernel on that geometry: the yaw moment per unit ``y`` is ``2 f11 b lambda_e / r0`` with the
+same ``f11`` and ``b`` as the yaw-rate damping ``2 f11 b^2 / V``, so the conicity the
+analysis runs on is EN 15302's (``tests/test_stability.py``). A harmonic of the real
+table's forces in ``y`` alone (the earlier method) weighs the rolling-radius difference
+by ``f11`` and by the load split between patches along the path, which the centred yaw
+and rate columns do not: the two disagreed by -27 % to +67 % in effective conicity. The
+nonlinear simulation keeps every patch, the saturation and the flange.
 
-The eigenvalues ``s = sigma +- i omega`` of the first-order system give the damping
-ratio ``zeta = -sigma/|s|`` of each mode; the linear critical speed is the lowest speed
-at which the least damped mode's ``zeta`` crosses zero (found on a speed grid, then by
-Brent's method between the two grid speeds around the crossing).
+The spin angles of the wheelsets enter no force, so they are left out of the state
+(their rates stay in it). The eigenvalues ``s = sigma +- i omega`` of the first-order
+system give the damping ratio ``zeta = -sigma/|s|`` of each mode; the linear critical
+speed is the lowest speed at which the least damped mode's ``zeta`` crosses zero (found
+on a speed grid, then by Brent's method between the two grid speeds around the
+crossing).
 """
 from __future__ import annotations
 
@@ -47,9 +49,12 @@ from .modes import MOTIONS, _body_names
 DEFAULT_AMPLITUDE_M = 3e-3
 """Reference amplitude of the quasi-linearisation (EN 15302 / EN 14363: 3 mm)."""
 _N_HARMONIC = 96            # samples of one period in the harmonic linearisation
+_N_LINEAR = 8               # grid points each side of centre in the equivalent table
 _H_Q = np.array([1e-7, 1e-8, 1e-8, 1e-6, 1e-7])   # steps in (y, z, roll, spin, yaw)
 _H_V = 1e-4                 # rate steps (m/s, rad/s)
 _UNSATURATED = 1e12          # friction coefficient of the kernel: Kalker linear theory
+_GEOMETRY = ("delta", "r", "Yc")                     # per-patch fields that follow y
+_MECHANICS = ("A", "B", "C_H", "a_coef", "b_coef", "C11", "C22", "C23")   # held at y = 0
 
 
 @dataclass(frozen=True)
@@ -65,16 +70,18 @@ class ContactLinearisation:
         Damping at ``speed_m_s`` (N s/m ...).
     speed_m_s : float
     amplitude_m : float
-        Amplitude of the harmonic linearisation in ``y``.
+        Amplitude ``y_hat`` of the equivalent linear geometry.
     info : dict
-        The equivalent parameters the matrices embody: ``conicity`` (first harmonic of
-        ``(r_L - r_R)/2`` at ``y_hat``), ``conicity_en15302`` (the integration method at
-        the same amplitude), ``roll_coefficient`` (``d phi0/dy``),
-        ``gravitational_stiffness_N_m`` and ``gravitational_yaw_stiffness_Nm_rad`` (the
-        contact's lateral and yaw stiffness with ``z`` and roll condensed out), the
-        static wheel load, the normal force, semi-axes and the Kalker creep
-        coefficients ``f11``, ``f22`` (N) and ``f23`` (N m) of the centred wheel's
-        primary patch.
+        What the matrices embody: ``conicity`` (EN 15302 at ``y_hat``, the slope of
+        ``(r_L - r_R)/2`` the analysis runs on), ``effective_conicity`` (read back from
+        the matrices, ``K[yaw, y] r0 b / (C[yaw, yaw] V)``, equal to it), ``harmonic
+        conicity`` (first harmonic of the table's ``(r_L - r_R)/2``, for comparison),
+        ``roll_coefficient`` (first harmonic of ``d phi0/dy``),
+        ``contact_angle_slope`` (first harmonic of the left contact angle per unit
+        ``y``), ``gravitational_stiffness_N_m`` (the lateral stiffness with ``z`` and
+        roll condensed out: the normal forces' lateral components), the static wheel
+        load, the normal force, semi-axes, ``half_contact_base_m`` and Kalker's
+        ``f11``, ``f22`` (N) and ``f23`` (N m) of the centred patch.
     """
 
     K: np.ndarray
@@ -84,16 +91,72 @@ class ContactLinearisation:
     info: dict = field(default_factory=dict)
 
 
+def _first_harmonic(f, amplitude: float) -> float:
+    """``(1/(pi y_hat)) int_0^2pi f(y_hat sin t) sin t dt`` (periodic midpoint rule): the
+    slope of the first-harmonic (describing-function) line through ``f`` at ``y_hat``."""
+    t = 2 * np.pi * (np.arange(_N_HARMONIC) + 0.5) / _N_HARMONIC
+    vals = f(amplitude * np.sin(t))
+    return float(2.0 / (_N_HARMONIC * amplitude) * (np.sin(t) @ vals))
+
+
+def equivalent_table(table: ContactTable, amplitude_m: float = DEFAULT_AMPLITUDE_M) -> ContactTable:
+    """The pair's equivalent linear contact geometry at the amplitude ``amplitude_m``
+    (m), as a small :class:`ContactTable` the kernel reads (module docstring).
+
+    One patch per wheel, the rigid contact's: its rolling radius ``r0 +- lambda_e y``
+    with ``lambda_e`` EN 15302's conicity at the amplitude; its contact angle, lateral
+    position and the axle's roll on the rigid-contact path linear with the slope of
+    their first harmonic; its curvatures, Hertz and Kalker constants those of the
+    centred wheelset. The axle height, even in ``y``, has no first harmonic and stays.
+
+    Raises
+    ------
+    ValueError
+        An amplitude outside the table, or one whose kinematic oscillation does not fit
+        in it (no EN 15302 conicity).
+    """
+    y = np.asarray(table.y, float)
+    if not 0 < amplitude_m < -y[0]:
+        raise ValueError(f"amplitude = {amplitude_m * 1e3:g} mm: must be in (0, "
+                         f"{-y[0] * 1e3:g}) mm, the contact table's half width")
+    lam = table.conicity(amplitude_m)
+    if not np.isfinite(lam):
+        raise ValueError(f"amplitude = {amplitude_m * 1e3:g} mm: the kinematic oscillation "
+                         f"does not fit in the contact table '{table.name}', no EN 15302 "
+                         "conicity")
+    i0 = int(np.argmin(np.abs(y)))
+    dy = float(y[1] - y[0])
+    yl = dy * np.arange(-_N_LINEAR, _N_LINEAR + 1)
+    n = yl.size
+
+    def line(values: np.ndarray) -> np.ndarray:
+        slope = _first_harmonic(lambda v: np.interp(v, y, values), amplitude_m)
+        return values[i0] + slope * yl
+
+    shape = (n, 2, 2)
+    f = {k: np.full(shape, np.nan) for k in _GEOMETRY + _MECHANICS}
+    gap = np.full(shape, np.inf)
+    gap[:, :, 0] = 0.0
+    for s, sgn in ((0, 1.0), (1, -1.0)):
+        f["delta"][:, s, 0] = line(table.delta[:, s, 0])
+        f["Yc"][:, s, 0] = line(table.Yc[:, s, 0])
+        f["r"][:, s, 0] = table.r[i0, s, 0] + sgn * lam * yl
+        for k in _MECHANICS:
+            f[k][:, s, 0] = getattr(table, k)[i0, s, 0]
+    return ContactTable(y=yl, z0=np.full(n, table.z0[i0]), phi0=line(table.phi0), gap=gap,
+                        r0=table.r0, materials=table.materials,
+                        name=f"{table.name} (equivalent, {amplitude_m * 1e3:g} mm)", **f)
+
+
 class _Kernel:
     """The solver's force kernel for one wheelset on rigid level track."""
 
     def __init__(self, table: ContactTable, Q0: float, contact_damping: float,
                  v_min: float = 0.1):
         self.table = table
+        self.Q0 = float(Q0)
         self.law = contact_law(table, _UNSATURATED, v_min, damping=contact_damping)
-        self.y = np.asarray(table.y, float)
         self.a0 = static_approach(table, np.array([Q0]))
-        self.i0 = int(np.argmin(np.abs(self.y)))
         self._rail = np.zeros((1, 2, 2))
         self._out = ContactForces(np.zeros((1, 5)), np.zeros((1, 2, 4)), np.zeros((1, 2, 2)),
                                   np.zeros(1, np.int64))
@@ -105,27 +168,14 @@ class _Kernel:
         wheel_rail_forces(self.law, self.a0, motion, float(V), self._out)
         if self._out.status[0]:
             raise ValueError(f"y = {q[0] * 1e3:.2f} mm lies outside the contact table "
-                             f"'{self.table.name}' (|y| <= {-self.y[0] * 1e3:.1f} mm)")
+                             f"'{self.table.name}'")
         return self._out.gen[0].copy()
-
-    def on_rails(self, y: float) -> np.ndarray:
-        """Wheelset dofs at lateral position ``y`` on the rigid-contact path."""
-        z0, phi0 = self.law.z0, self.law.phi0
-        return np.array([y, np.interp(y, self.y, z0) - z0[self.i0],
-                         np.interp(y, self.y, phi0) - phi0[self.i0], 0.0, 0.0])
-
-
-def _first_harmonic(f, amplitude: float) -> np.ndarray:
-    """``(1/(pi y_hat)) int_0^2pi f(y_hat sin t) sin t dt`` (periodic trapezoid rule)."""
-    t = 2 * np.pi * (np.arange(_N_HARMONIC) + 0.5) / _N_HARMONIC
-    vals = np.array([f(amplitude * np.sin(ti)) for ti in t])
-    return 2.0 / (_N_HARMONIC * amplitude) * (np.sin(t) @ vals)
 
 
 def _derivative(f, h: float) -> np.ndarray:
     """``f'(0)`` by central differences at ``h`` and ``2h``, Richardson-combined (fourth
-    order for smooth ``f``; with the unsaturated creep law the kernel is smooth in the
-    rates and in ``z``, roll and yaw about the centred state)."""
+    order for smooth ``f``; on the equivalent geometry with the unsaturated creep law the
+    kernel is smooth in every dof and rate about the centred state)."""
     d1 = (f(h) - f(-h)) / (2 * h)
     d2 = (f(2 * h) - f(-2 * h)) / (4 * h)
     return 2 * d1 - d2
@@ -146,14 +196,12 @@ def linearise_contact(table: ContactTable, Q0: float, speed_m_s: float, *,
         raise ValueError(f"speed = {speed_m_s} m/s: must be > 0")
     if not Q0 > 0:
         raise ValueError(f"Q0 = {Q0} N: must be > 0")
-    if not 0 < amplitude_m < -table.y[0]:
-        raise ValueError(f"amplitude = {amplitude_m * 1e3:g} mm: must be in (0, "
-                         f"{-table.y[0] * 1e3:g}) mm, the contact table's half width")
-    kern = _Kernel(table, Q0, contact_damping)
-    return _linearise(kern, speed_m_s, amplitude_m)
+    eq = equivalent_table(table, amplitude_m)
+    return _linearise(_Kernel(eq, Q0, contact_damping), speed_m_s, amplitude_m, table)
 
 
-def _linearise(kern: _Kernel, V: float, amplitude: float) -> ContactLinearisation:
+def _linearise(kern: _Kernel, V: float, amplitude: float,
+               table: ContactTable) -> ContactLinearisation:
     zero = np.zeros(5)
     J = np.zeros((5, 5))
     D = np.zeros((5, 5))
@@ -162,36 +210,36 @@ def _linearise(kern: _Kernel, V: float, amplitude: float) -> ContactLinearisatio
         e[j] = 1.0
         J[:, j] = _derivative(lambda h: kern.gen(h * e, zero, V), _H_Q[j])
         D[:, j] = _derivative(lambda h: kern.gen(zero, h * e, V), _H_V)
-    # lateral: first harmonic along the rigid-contact path, less the z and roll terms
-    # that the path carries with it (their local derivatives are in J)
-    path = _first_harmonic(kern.on_rails, amplitude)
-    along = _first_harmonic(lambda y: kern.gen(kern.on_rails(y), zero, V), amplitude)
-    J[:, 0] = along - J[:, 1] * path[1] - J[:, 2] * path[2]
     K, C = -J, -D
-    return ContactLinearisation(K, C, float(V), float(amplitude), _info(kern, K, amplitude, path))
+    return ContactLinearisation(K, C, float(V), float(amplitude),
+                                _info(kern, K, C, V, amplitude, table))
 
 
-def _info(kern: _Kernel, K: np.ndarray, amplitude: float, path: np.ndarray) -> dict:
-    t = kern.table
-    dr = _first_harmonic(lambda y: np.interp(y, t.y, t.delta_r), amplitude)
-    # lateral/yaw stiffness of the contact with z and roll condensed out (Hertz is stiff)
-    lat, vert = [0, 4], [1, 2]
-    Kc = K[np.ix_(lat, lat)] - K[np.ix_(lat, vert)] @ np.linalg.solve(
-        K[np.ix_(vert, vert)], K[np.ix_(vert, lat)])
-    i0 = kern.i0
-    d = float(t.delta[i0, 0, 0])
-    n0 = float(t.C_H[i0, 0, 0] * max((kern.a0[0] - t.gap[i0, 0, 0]) * np.cos(d), 0) ** 1.5)
-    a, b = (float(c * np.cbrt(n0)) for c in (t.a_coef[i0, 0, 0], t.b_coef[i0, 0, 0]))
+def _info(kern: _Kernel, K: np.ndarray, C: np.ndarray, V: float, amplitude: float,
+          table: ContactTable) -> dict:
+    eq = kern.table
+    # lateral stiffness of the contact with z and roll condensed out (Hertz is stiff)
+    vert = [1, 2]
+    k_grav = K[0, 0] - K[0, vert] @ np.linalg.solve(K[np.ix_(vert, vert)], K[vert, 0])
+    i0 = _N_LINEAR
+    d = float(eq.delta[i0, 0, 0])
+    n0 = float(eq.C_H[i0, 0, 0] * max((kern.a0[0] - eq.gap[i0, 0, 0]) * np.cos(d), 0) ** 1.5)
+    a, b = (float(c * np.cbrt(n0)) for c in (eq.a_coef[i0, 0, 0], eq.b_coef[i0, 0, 0]))
+    e0 = 0.5 * float(eq.Yc[i0, 0, 0] - eq.Yc[i0, 1, 0])
     G = kern.law.G
-    return {"conicity": float(dr) / 2,
-            "conicity_en15302": t.conicity(amplitude),
-            "roll_coefficient": float(path[2]),
-            "gravitational_stiffness_N_m": float(Kc[0, 0]),
-            "gravitational_yaw_stiffness_Nm_rad": float(Kc[1, 1]),
-            "contact_angle_rad": d, "normal_force_N": n0, "semi_axes_m": [a, b],
-            "f11_N": G * a * b * float(t.C11[i0, 0, 0]),
-            "f22_N": G * a * b * float(t.C22[i0, 0, 0]),
-            "f23_Nm": G * (a * b) ** 1.5 * float(t.C23[i0, 0, 0])}
+    dy = float(eq.y[1] - eq.y[0])
+    return {"conicity": float((eq.r[i0 + 1, 0, 0] - eq.r[i0, 0, 0]) / dy),
+            "effective_conicity": float(K[4, 0] * eq.r0 * e0 / (C[4, 4] * V)),
+            "harmonic_conicity": 0.5 * _first_harmonic(
+                lambda v: np.interp(v, table.y, table.delta_r), amplitude),
+            "roll_coefficient": float((eq.phi0[i0 + 1] - eq.phi0[i0]) / dy),
+            "contact_angle_slope": float((eq.delta[i0 + 1, 0, 0] - eq.delta[i0, 0, 0]) / dy),
+            "gravitational_stiffness_N_m": float(k_grav),
+            "wheel_load_N": kern.Q0, "contact_angle_rad": d, "normal_force_N": n0,
+            "semi_axes_m": [a, b], "half_contact_base_m": e0,
+            "f11_N": G * a * b * float(eq.C11[i0, 0, 0]),
+            "f22_N": G * a * b * float(eq.C22[i0, 0, 0]),
+            "f23_Nm": G * (a * b) ** 1.5 * float(eq.C23[i0, 0, 0])}
 
 
 @dataclass(frozen=True)
@@ -239,7 +287,7 @@ class LinearStability:
     table : ContactTable
         Contact geometry of the profile pair.
     amplitude_m : float
-        Amplitude of the harmonic linearisation in ``y`` (m), default 3 mm.
+        Amplitude ``y_hat`` of the equivalent linear contact geometry (m), default 3 mm.
     contact_damping : float
         Normal patch damping (N s/m), as in the solver (0: pure Hertz).
     max_frequency_hz : float
@@ -250,17 +298,14 @@ class LinearStability:
     def __init__(self, vehicle: CoachModel, table: ContactTable, *,
                  amplitude_m: float = DEFAULT_AMPLITUDE_M, contact_damping: float = 0.0,
                  max_frequency_hz: float = 30.0):
-        if not 0 < amplitude_m < -table.y[0]:
-            raise ValueError(f"amplitude = {amplitude_m * 1e3:g} mm: must be in (0, "
-                             f"{-table.y[0] * 1e3:g}) mm, the contact table's half width")
         self.vehicle, self.table = vehicle, table
         self.amplitude_m = float(amplitude_m)
         self.max_frequency_hz = float(max_frequency_hz)
         if vehicle.static_loads is None:
             raise ValueError(f"vehicle {vehicle.name!r} has no static wheel loads")
-        self._kernels = {}
-        for Q0 in np.unique(vehicle.static_loads):
-            self._kernels[float(Q0)] = _Kernel(table, float(Q0), contact_damping)
+        eq = equivalent_table(table, self.amplitude_m)
+        self._kernels = {float(Q0): _Kernel(eq, float(Q0), contact_damping)
+                         for Q0 in np.unique(vehicle.static_loads)}
         n = vehicle.n_dof
         spin = [int(vehicle.wheelset_dofs(k)[PITCH]) for k in range(len(vehicle.wheelset_bodies))]
         self._keep = np.setdiff1d(np.arange(n), spin)       # positions in the state
@@ -269,7 +314,7 @@ class LinearStability:
     def contact(self, speed_m_s: float, wheelset: int = 0) -> ContactLinearisation:
         """The linearised wheel-rail forces of one wheelset at ``speed_m_s``."""
         Q0 = float(self.vehicle.static_loads[wheelset])
-        return _linearise(self._kernels[Q0], speed_m_s, self.amplitude_m)
+        return _linearise(self._kernels[Q0], speed_m_s, self.amplitude_m, self.table)
 
     def matrices(self, speed_m_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """``(M, C, K)`` of the vehicle with the linearised wheel-rail forces."""
@@ -279,7 +324,8 @@ class LinearStability:
         for k in range(len(v.wheelset_bodies)):
             Q0 = float(v.static_loads[k])
             if Q0 not in cache:
-                cache[Q0] = _linearise(self._kernels[Q0], speed_m_s, self.amplitude_m)
+                cache[Q0] = _linearise(self._kernels[Q0], speed_m_s, self.amplitude_m,
+                                       self.table)
             lin = cache[Q0]
             d = v.wheelset_dofs(k)
             K[np.ix_(d, d)] += lin.K
