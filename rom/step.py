@@ -196,7 +196,7 @@ def modal_step(veh, mb, ex, st, wk, level, accel, commit_unconverged, sens_d, se
         if bs != OK:
             st.scal[:] = scal0
             return bs
-        commit_vehicles(veh, st, wk, it, t1, s1, V1)
+        commit_vehicles(veh, st, wk, level, it, t1, s1, V1)
     else:
         st.scal[:] = scal0            # the impact trigger too
         st.count[STEPS] += 1

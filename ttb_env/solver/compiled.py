@@ -34,6 +34,7 @@ import numpy as np
 from numba import njit
 
 from ..contact.kernel import ContactForces, WheelsetMotion, wheel_rail_forces
+from ..vehicle.dampers import maxwell_step
 from ..vehicle.model import bumpstop
 from .newmark import history_vectors, newmark_rates
 
@@ -417,19 +418,27 @@ def _rails_under_loads(mode, mb, level, wk, n_on, c1_bridge, V1):
 
 
 @njit(cache=True)
-def _forces_on_z(veh, wk, n_wc, m_ws, n_zc, n_bump):
-    """The nonlinear forces on the condensed coordinates: the contact's, then the
-    bumpstops' (on their rows' relative displacement)."""
-    n_c = wk.z.shape[0]
+def _forces_on_z(veh, st, wk, n_wc, m_ws, n_zc, dt):
+    """The nonlinear forces on the condensed coordinates: the contact's, the bumpstops'
+    (on their rows' relative displacement), then the hydraulic dampers' (on their
+    elongation, from the internal state at the step's start: ``maxwell_step``)."""
+    n_c, mz = wk.z.shape
     for w in range(veh.ws_coach.size):
         c = veh.ws_coach[w]
         o = (w - c * n_wc) * m_ws
         for j in range(m_ws):
             wk.fz[c, o + j] = wk.F[c, veh.contact_dofs[w, j]]
     for c in range(n_c):
-        for bb in range(n_bump):
+        for k in range(n_zc, mz):
+            wk.fz[c, k] = 0.0
+        for bb in range(veh.n_bump):
             wk.fz[c, n_zc + bb] = -bumpstop(wk.z[c, n_zc + bb], veh.bump_par[c, 0],
                                             veh.bump_par[c, 1], veh.bump_par[c, 2])
+        for d in range(veh.damp_row.shape[1]):
+            k = veh.damp_row[c, d]
+            F1, _, _, _ = maxwell_step(veh.damp_par[c, d], dt, wk.z[c, k], st.damper[c, d, 0],
+                                       st.damper[c, d, 1])
+            wk.fz[c, k] -= F1
 
 
 @njit(cache=True)
@@ -533,7 +542,6 @@ def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge, accel):
     m_ws = veh.contact_dofs.shape[1]
     n_wc = n_ws // n_c
     n_zc = n_wc * m_ws                 # contact coordinates of a coach; bumpstops after
-    n_bump = mz - n_zc
     _predict_vehicles(veh, level, st, wk, accel, c0, dt, g_, b_)
     S = veh.S[level]
     wk.rail_force[:] = st.rail_force
@@ -578,7 +586,7 @@ def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge, accel):
                 wk.out_int[0] = it
                 wk.out_int[1] = w
                 return OFF_TABLE
-        _forces_on_z(veh, wk, n_wc, m_ws, n_zc, n_bump)
+        _forces_on_z(veh, st, wk, n_wc, m_ws, n_zc, dt)
         _newton_update(S, Kinv, Kit, use, wk, omega)
         if not _contact_dofs_follow_z(veh, st, wk, n_wc, m_ws, c0, dt, g_):
             wk.out_int[0] = it
@@ -627,8 +635,16 @@ def iterate(mode, veh, mb, level, st, wk, n_on, V1, c1_bridge, accel):
 
 
 @njit(cache=True)
-def commit_vehicles(veh, st, wk, it, t1, s1, V1):
-    """Take the iterate as the state at the end of the step."""
+def commit_vehicles(veh, st, wk, level, it, t1, s1, V1):
+    """Take the iterate as the state at the end of the step (the dampers' internal
+    state at the elongation it ends with)."""
+    dt = veh.dts[level]
+    for c in range(st.q.shape[0]):
+        for d in range(veh.damp_row.shape[1]):
+            _, _, ud, w_ = maxwell_step(veh.damp_par[c, d], dt, wk.z[c, veh.damp_row[c, d]],
+                                        st.damper[c, d, 0], st.damper[c, d, 1])
+            st.damper[c, d, 0] = ud
+            st.damper[c, d, 1] = w_
     st.q[:] = wk.q1
     st.v[:] = wk.v1
     st.a[:] = wk.a1

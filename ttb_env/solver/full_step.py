@@ -125,7 +125,7 @@ class FullOrderStep:
             if sens_d.size:
                 sens_d[:] = self.obs @ u1
                 sens_a[:] = self.obs @ a1
-            cc.commit_vehicles(veh, sa, wk, it, t1, s1, V1)
+            cc.commit_vehicles(veh, sa, wk, level, it, t1, s1, V1)
         else:
             sa.scal[:] = scal0
             sa.count[cc.STEPS] += 1

@@ -41,7 +41,8 @@ class VehicleArrays(NamedTuple):
     M: np.ndarray              # (n_c, nd, nd) (its shape: the nonlinear step reads the
     #                            condensed matrices below)
     Ut: np.ndarray             # (n_c, m, nd) condensed coordinates z = Ut q: contact dofs
-    #                            of the coach's wheelsets (and rails), then bumpstop rows
+    #                            of the coach's wheelsets (and rails), then bumpstop rows,
+    #                            then the hydraulic dampers' rows not already among them
     S: np.ndarray              # (n_lev, n_c, m, m) Ut K_eff^-1 Ut^T per step level dt / 2^level
     E: np.ndarray              # (n_lev, n_c, nd, m) q1 = b + E (z - a)
     KiM: np.ndarray            # (n_lev, n_c, nd, nd) K_eff^-1 M
@@ -49,6 +50,9 @@ class VehicleArrays(NamedTuple):
     KiL: np.ndarray            # (n_lev, n_c, nd) K_eff^-1 times the load per m/s^2 of train acceleration
     dts: np.ndarray            # (n_lev,) step of each level
     bump_par: np.ndarray       # (n_c, 3): gap, travel, k
+    n_bump: int                # bumpstop rows of a coach
+    damp_row: np.ndarray       # (n_c, n_d) the z coordinate of each damper group
+    damp_par: np.ndarray       # (n_c, n_d, N_PAR) its packed law (vehicle.dampers)
     ws_coach: np.ndarray       # (n_ws,)
     ws_dofs: np.ndarray        # (n_ws, 5)
     contact_dofs: np.ndarray   # (n_ws, 5 or 9): the wheelset's and its rail dofs
@@ -185,13 +189,13 @@ def _with_equilibrium(veh: VehicleArrays) -> VehicleArrays:
     return veh._replace(gen0=np.array(gen0), rl0=np.array(rl0))
 
 
-def _condensation(M, C, K, long_load, bump, contact_dofs, ws_coach, gamma: float, beta: float,
+def _condensation(M, C, K, long_load, rows, contact_dofs, ws_coach, gamma: float, beta: float,
                   dts: np.ndarray) -> dict:
     """The vehicles' Newmark step condensed onto the coordinates the nonlinear forces
     act on (static condensation of the effective stiffness, exact).
 
     Per coach, ``z = Ut q``: the contact dofs of its wheelsets (and rails), then its
-    bumpstop rows. With ``K_eff q1 = U f(z) + rhs`` (``U = Ut^T``, ``rhs`` the Newmark
+    ``rows`` (n_c, n_r, nd: bumpstops, dampers). With ``K_eff q1 = U f(z) + rhs`` (``U = Ut^T``, ``rhs`` the Newmark
     history and the train acceleration's load) the step is ``z = a + S f(z)`` with
     ``b = K_eff^-1 rhs``, ``a = Ut b`` and ``S = Ut K_eff^-1 U``; once ``z`` is found,
     ``q1 = b + E (z - a)`` with ``E = K_eff^-1 U S^-1``. Returns, per step level and
@@ -201,13 +205,13 @@ def _condensation(M, C, K, long_load, bump, contact_dofs, ws_coach, gamma: float
     n_c, nd = M.shape[:2]
     n_wc = contact_dofs.shape[0] // n_c
     m_ws = contact_dofs.shape[1]
-    n_b = bump.shape[1]
+    n_b = rows.shape[1]
     m = n_wc * m_ws + n_b
     Ut = np.zeros((n_c, m, nd))
     for w in range(contact_dofs.shape[0]):
         c, loc = ws_coach[w], w - ws_coach[w] * n_wc
         Ut[c, loc * m_ws + np.arange(m_ws), contact_dofs[w]] = 1.0
-    Ut[:, n_wc * m_ws:, :] = bump
+    Ut[:, n_wc * m_ws:, :] = rows
     out = {k: [] for k in ("S", "E", "KiM", "KiC", "KiL")}
     for h in dts:
         Keff = effective_matrix(M, C, K, h, gamma, beta)
@@ -225,6 +229,35 @@ def _condensation(M, C, K, long_load, bump, contact_dofs, ws_coach, gamma: float
     out = {k: np.ascontiguousarray(np.array(v, float)) for k, v in out.items()}
     out["Ut"] = np.ascontiguousarray(Ut)
     return out
+
+
+def _nonlinear_rows(coaches, nd: int, n_zc: int):
+    """Each coach's nonlinear rows (bumpstops, then the damper groups' elongations not
+    equal to a bumpstop's or an earlier damper's, which share that row), the z
+    coordinate of each damper group and its packed law."""
+    n_d = {c.damper_rows.shape[0] for c in coaches}
+    if len(n_d) != 1 or len({c.bump_rows.shape[0] for c in coaches}) != 1:
+        raise ValueError("every vehicle of a train must have the same number of bumpstops and "
+                         f"of hydraulic damper groups (got {sorted(n_d)} damper groups)")
+    rows, index = [], []
+    for c in coaches:
+        own = [np.pad(r, (0, nd - c.n_dof)) for r in c.bump_rows]
+        idx = []
+        for r in c.damper_rows:
+            r = np.pad(r, (0, nd - c.n_dof))
+            same = [i for i, o in enumerate(own) if np.allclose(o, r, rtol=0, atol=1e-12)]
+            if not same:
+                own.append(r)
+                same = [len(own) - 1]
+            idx.append(n_zc + same[0])
+        rows.append(own)
+        index.append(idx)
+    if len({len(r) for r in rows}) != 1:
+        raise ValueError("every vehicle of a train must have its hydraulic dampers where the "
+                         "others have theirs (their rows differ in number)")
+    return (np.ascontiguousarray(np.array(rows, float)),
+            np.array(index, np.int64).reshape(len(coaches), -1),
+            np.ascontiguousarray(np.array([c.damper_par for c in coaches], float)))
 
 
 def build_model(train: Train, table: ContactTable, structure: StructureOperator,
@@ -263,8 +296,8 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
         rail_dofs = np.vstack(rd).astype(np.int64)
     M, K, C = (np.ascontiguousarray(np.array([m[i] for m in mats], float)) for i in range(3))
     nd = M.shape[1]
-    bump = np.ascontiguousarray(np.array([np.pad(c.bump_rows, ((0, 0), (0, nd - c.n_dof)))
-                                          for c in coaches], float))
+    contact_dofs_per_ws = 5 + rail_dofs.shape[1]
+    rows, damp_row, damp_par = _nonlinear_rows(coaches, nd, n_wc * contact_dofs_per_ws)
     long_load = np.array([np.pad(longitudinal_loads(c), (0, nd - c.n_dof)) for c in coaches])
     bump_par = np.array([c.bump_par for c in coaches], float)
     Q0 = train.static_wheel_loads
@@ -282,8 +315,9 @@ def build_model(train: Train, table: ContactTable, structure: StructureOperator,
     sup_c = rail_support.damping_Ns_m if rail_support is not None else np.zeros(2)
     contact_dofs = np.ascontiguousarray(np.hstack([ws_dofs, rail_dofs]))
     veh = VehicleArrays(
-        M=M, **_condensation(M, C, K, long_load, bump, contact_dofs, ws_coach, gamma, beta, dts),
-        dts=dts, bump_par=bump_par, ws_coach=ws_coach,
+        M=M, **_condensation(M, C, K, long_load, rows, contact_dofs, ws_coach, gamma, beta, dts),
+        dts=dts, bump_par=bump_par, n_bump=int(coaches[0].bump_rows.shape[0]),
+        damp_row=damp_row, damp_par=damp_par, ws_coach=ws_coach,
         ws_dofs=ws_dofs, contact_dofs=contact_dofs, rail_dofs=rail_dofs,
         sup_k=np.asarray(sup_k, float), sup_c=np.asarray(sup_c, float), bounded=bounded,
         ws_offsets=train.wheelset_offsets.astype(float), head_coach_x=float(train.coach_x[0]),

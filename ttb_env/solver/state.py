@@ -44,6 +44,7 @@ class StateArrays(NamedTuple):
     Kinv_kept: np.ndarray      # (n_c, m, m) those tangents (at the run's step)
     count: np.ndarray          # int64 counters
     stat: np.ndarray           # float diagnostics
+    damper: np.ndarray         # (n_c, n_d, 2) hydraulic dampers' stroke (m) and its rate
 
 
 class WorkArrays(NamedTuple):
@@ -250,5 +251,5 @@ def initial_state(model, speed_m_s: float, start_x_m: float) -> State:
         rail_force=rl, contact_force=rl.copy(),
         long_force=np.zeros((veh.ws_coach.size, 2)), kept=np.zeros(n_c, bool),
         Kinv_kept=np.zeros((n_c, veh.S.shape[3], veh.S.shape[3])), count=np.zeros(6, np.int64),
-        stat=np.zeros(1))
+        stat=np.zeros(1), damper=np.zeros((n_c, veh.damp_row.shape[1], 2)))
     return State(arrays, new_workspace(model))

@@ -19,6 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .dampers import MAX_KNOTS, N_PAR
 from .parameters import COACHES, TRAINS, CoachParams
 
 NDOF_BODY = 5
@@ -55,6 +56,11 @@ class CoachModel:
     bump_rows : (n_bump, n) array
         Relative lateral displacement at each bumpstop; ``bump_par`` its gap, travel and
         final stiffness.
+    damper_rows : (n_d, n) array
+        Elongation of each hydraulic damper group (the dampers of one kind on one side
+        of one bogie, which share it); ``damper_par`` (n_d, N_PAR) its packed law
+        (:meth:`~ttb_env.vehicle.dampers.HydraulicDamper.packed`, forces and stiffness
+        times the group's count).
     """
 
     params: CoachParams | None
@@ -69,6 +75,14 @@ class CoachModel:
     bump_par: tuple[float, float, float] = (0.03, 0.02, 5e6)
     length: float = 0.0
     name: str = ""
+    damper_rows: np.ndarray | None = None
+    damper_par: np.ndarray | None = None
+
+    def __post_init__(self):
+        n = self.M.shape[0]
+        if self.damper_rows is None:
+            object.__setattr__(self, "damper_rows", np.zeros((0, n)))
+            object.__setattr__(self, "damper_par", np.zeros((0, N_PAR)))
 
     @property
     def n_dof(self) -> int:
@@ -126,9 +140,27 @@ def build_coach(p: CoachParams) -> CoachModel:
                        p.k_p, p.c_p, wheelset_b=True)
     bump = np.vstack([(rows(b, (body_x[b], 0.0, p.h_s)) - rows(0, (body_x[b], 0.0, p.h_s)))[1]
                       for b in (1, 2)])
+    d_rows, d_par = [], []
+    for d in p.dampers:
+        # a group: the dampers of this kind on one side of one bogie share an elongation
+        # (n of them: n times the force and the series stiffness)
+        groups = ((1.0, d.per_bogie // 2), (-1.0, d.per_bogie // 2)) if d.axis == "x" \
+            else ((0.0, d.per_bogie),)
+        axis = 0 if d.axis == "x" else 1
+        for bogie in (1, 2):
+            for side, n in groups:
+                pt = (body_x[bogie], side * d.half_span_m, d.height_m)
+                d_rows.append((rows(bogie, pt) - rows(0, pt))[axis])
+                par = d.packed()
+                par[0] *= n
+                par[2] *= n
+                par[3 + MAX_KNOTS:] *= n
+                d_par.append(par)
+    n = NDOF_COACH
     return CoachModel(p, M, K, C, body_x, body_z, bump, (3, 4, 5, 6),
                       np.full(4, p.static_wheel_load()),
-                      (p.bumpstop_gap, p.bumpstop_travel, p.bumpstop_k), p.length, p.name)
+                      (p.bumpstop_gap, p.bumpstop_travel, p.bumpstop_k), p.length, p.name,
+                      np.array(d_rows).reshape(-1, n), np.array(d_par).reshape(-1, N_PAR))
 
 
 def sprung_mass_vehicle(m_s: float, k_s: float, c_s: float = 0.0, m_w: float = 1.0,

@@ -2,15 +2,20 @@
 not give is listed in ``assumed``.
 
 Suspension values are *per element*: primary per axle box (4 per bogie), secondary per
-side of a bogie (2 per bogie); the yaw damper and anti-roll bar are rotational, per
-bogie, between bogie and car body. A source that tabulates per bogie is converted where
-its parameter set is written (case A: see ``_per_box``).
+side of a bogie (2 per bogie); ``yaw_damping`` (a rotational dashpot)
+and the anti-roll bar are rotational, per bogie, between bogie and car body; a set that
+models its yaw and secondary lateral dampers as components
+(:class:`~ttb_env.vehicle.dampers.HydraulicDamper`: series stiffness, blow-off, their
+own arm and height) lists them in ``dampers`` and sets ``yaw_damping`` to 0. A source that
+tabulates per bogie is converted where its parameter set is written (case A: see
+``_per_box``).
 """
 from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
 from ..registry import COACHES, TRAINS
+from .dampers import HydraulicDamper
 
 
 @dataclass(frozen=True)
@@ -47,6 +52,14 @@ class CoachParams:
     bumpstop_travel: float = 0.020  # travel over which the stiffness grows to its max
     bumpstop_k: float = 5e6      # N/m reached after bumpstop_travel
     assumed: tuple[str, ...] = field(default=())
+    # hydraulic dampers as components (Maxwell, blow-off), between bogie and car body
+    dampers: tuple[HydraulicDamper, ...] = field(default=())
+
+    def __post_init__(self):
+        if any(d.axis == "x" for d in self.dampers) and self.yaw_damping != 0.0:
+            raise ValueError(f"coach {self.name!r}: yaw_damping = {self.yaw_damping} N m s/rad "
+                             "beside yaw dampers as components; set it to 0 (the dampers "
+                             "hold the bogie's yaw)")
 
     def with_(self, **kw) -> "CoachParams":
         return replace(self, **kw)

@@ -43,6 +43,7 @@ from scipy.optimize import brentq
 from ..contact.geometry import ContactTable
 from ..contact.kernel import (ContactForces, WheelsetMotion, contact_law, static_approach,
                               wheel_rail_forces)
+from .dampers import MAX_KNOTS
 from .model import NDOF_BODY, PITCH, CoachModel
 from .modes import MOTIONS, _body_names
 
@@ -306,6 +307,12 @@ class LinearStability:
         eq = equivalent_table(table, self.amplitude_m)
         self._kernels = {float(Q0): _Kernel(eq, float(Q0), contact_damping)
                          for Q0 in np.unique(vehicle.static_loads)}
+        par = vehicle.damper_par
+        self._c0 = par[:, 3 + MAX_KNOTS] / par[:, 3] if par.size else np.zeros(0)
+        self._dashpots = np.isinf(par[:, 0])
+        m = ~self._dashpots
+        # Maxwell dampers linearised at their low-velocity slope: rows, k_s, c_0
+        self._maxwell = (vehicle.damper_rows[m], par[m, 0], self._c0[m])
         n = vehicle.n_dof
         spin = [int(vehicle.wheelset_dofs(k)[PITCH]) for k in range(len(vehicle.wheelset_bodies))]
         self._keep = np.setdiff1d(np.arange(n), spin)       # positions in the state
@@ -317,9 +324,13 @@ class LinearStability:
         return _linearise(self._kernels[Q0], speed_m_s, self.amplitude_m, self.table)
 
     def matrices(self, speed_m_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """``(M, C, K)`` of the vehicle with the linearised wheel-rail forces."""
+        """``(M, C, K)`` of the vehicle with the linearised wheel-rail forces and the
+        hydraulic dampers without series stiffness at their low-velocity slope (those
+        with one are internal states of :meth:`at`)."""
         v = self.vehicle
         K, C = v.K.copy(), v.C.copy()
+        G, c_0 = v.damper_rows[self._dashpots], self._c0[self._dashpots]
+        C += G.T @ (c_0[:, None] * G)           # the dampers without series stiffness
         cache = {}
         for k in range(len(v.wheelset_bodies)):
             Q0 = float(v.static_loads[k])
@@ -339,12 +350,19 @@ class LinearStability:
         M, C, K = self.matrices(speed_m_s)
         n, keep = M.shape[0], self._keep
         nk = keep.size
+        G, k_s, c_0 = self._maxwell
+        nm = k_s.size
         Minv = np.linalg.inv(M)
-        # state (q without the spin angles, all rates)
-        A = np.zeros((nk + n, nk + n))
+        # state (q without the spin angles, all rates, the Maxwell dampers' forces):
+        # F' = k_s (g v - F / c_0), the bodies take -g^T F
+        A = np.zeros((nk + n + nm, nk + n + nm))
         A[np.arange(nk), nk + keep] = 1.0
-        A[nk:, :nk] = -Minv @ K[:, keep]
-        A[nk:, nk:] = -Minv @ C
+        A[nk:nk + n, :nk] = -Minv @ K[:, keep]
+        A[nk:nk + n, nk:nk + n] = -Minv @ C
+        if nm:
+            A[nk:nk + n, nk + n:] = -Minv @ G.T
+            A[nk + n:, nk:nk + n] = k_s[:, None] * G
+            A[nk + n:, nk + n:] = np.diag(-k_s / c_0)
         s, X = np.linalg.eig(A)
         f = np.abs(s.imag) / (2 * np.pi)
         # one of each conjugate pair, the rigid spin-rate roots (s ~ 0) out, low modes only
@@ -353,7 +371,7 @@ class LinearStability:
         zeta = -s.real / np.abs(s)
         order = np.argsort(zeta)
         s, zeta, X = s[order], zeta[order], X[:, order]
-        labels = [self._label(X[nk:, i]) for i in range(s.size)]
+        labels = [self._label(X[nk:nk + n, i]) for i in range(s.size)]
         return StabilityPoint(float(speed_m_s), s, zeta, labels)
 
     def _label(self, rates: np.ndarray) -> str:
