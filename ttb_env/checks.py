@@ -19,6 +19,11 @@ MAX_IMPACT_FORCE_MN = 460.0
 #: back-to-back distance of standard-gauge wheelsets, 1360 +- 3 mm
 GAUGE_RANGE_MM = (1430.0, 1470.0)
 BACK_TO_BACK_RANGE_MM = (1357.0, 1363.0)
+#: the Chinese wheelsets' back-to-back distance (TB/T practice), 1353 +- 3 mm: EN 13260's
+#: range excludes 1353 mm, so the Chinese wheels (LMA, S1002CN) are checked against this
+#: one instead of widening EN's (which would accept 1350-1356 mm for EN wheelsets too);
+#: see ``ttb_env.contact.pairs.back_to_back_range_mm``
+BACK_TO_BACK_RANGE_CN_MM = (1350.0, 1356.0)
 
 
 def _unit(unit: str) -> str:

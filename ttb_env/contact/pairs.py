@@ -1,23 +1,35 @@
 """Wheel-rail profile pairs as data (``contact.profile`` and the ``contact.*`` keys of a
 scenario) and their cached contact tables.
 
-A pair (:class:`ProfilePair`) is a wheel (``S1002``, ``S1002-worn`` or a profile file), a
-rail (``60E1`` or a file), the rail inclination, the track gauge and the wheelset's
-back-to-back distance. The named pairs are entries of :data:`ttb_env.registry.
-PROFILE_PAIRS`; a scenario may name one and change any of its parts
+A pair (:class:`ProfilePair`) is a wheel (``S1002``, ``S1002-worn``, ``LMA``, ``S1002CN``
+or a profile file), a rail (``60E1``, ``60N`` or a file), the rail inclination, the track
+gauge and the wheelset's back-to-back distance. The named pairs are entries of
+:data:`ttb_env.registry.PROFILE_PAIRS`; a scenario may name one and change any of its parts
 (``contact.wheel_file``, ``contact.rail_file``, ``contact.rail_inclination``,
 ``contact.gauge_mm``, ``contact.back_to_back_mm``).
 
-| name | wheel | rail | gauge | back-to-back | tan(gamma_e), 3 mm | case |
-|---|---|---|---|---|---|---|
-| ``new`` | S1002 | 60E1, 1:20 | 1435 mm | 1360 mm | 0.0094 | A new (study: ~0.05, below) |
-| ``worn`` | S1002 worn (:func:`worn_wheel`) | 60E1, 1:20 | 1435 mm | 1360 mm | 0.156 | A worn |
-| ``mbench`` | S1002 | 60E1, 1:40 | 1435 mm | 1360 mm | 0.18 | Manchester benchmark |
-| ``new-0.05`` | S1002 | 60E1, 1:40 | 1440.3 mm | 1360 mm | 0.051 | A new, calibrated to the study's 0.05 (below) |
+| name | wheel | rail | gauge | back-to-back | tan(gamma_e), 3 mm | flange contact | case |
+|---|---|---|---|---|---|---|---|
+| ``new`` | S1002 | 60E1, 1:20 | 1435 mm | 1360 mm | 0.0094 | 6.38 mm | A new (study: ~0.05, below) |
+| ``worn`` | S1002 worn (:func:`worn_wheel`) | 60E1, 1:20 | 1435 mm | 1360 mm | 0.156 | 6.26 mm | A worn |
+| ``mbench`` | S1002 | 60E1, 1:40 | 1435 mm | 1360 mm | 0.18 | 6.26 mm | Manchester benchmark |
+| ``new-0.05`` | S1002 | 60E1, 1:40 | 1440.3 mm | 1360 mm | 0.051 | 8.90 mm | A new, calibrated to the study's 0.05 (below) |
+| ``lma-60n`` | LMA | 60N, 1:40 | 1435 mm | 1353 mm | 0.029 | 9.62 mm | Chinese high-speed (CRH2, CRH380A, CR400AF), new wheels |
+| ``s1002cn-60n`` | S1002CN | 60N, 1:40 | 1435 mm | 1353 mm | 0.023 | 10.08 mm | Chinese high-speed (CRH3C, CRH380B), new wheels |
 
-Gauge measured 14 mm below the top of rail (EN 13848-1), flange-back (back-to-back)
-distance per EN 13260, nominal wheel radius 0.46 m unless given. Both are the nominal
-values, except ``new-0.05``, whose gauge is calibrated (the last paragraph).
+Gauge measured 14 mm below the top of rail (EN 13848-1), 16 mm for 60N (Chinese
+practice), flange-back (back-to-back) distance per EN 13260, 1353 mm (TB/T practice) on
+the Chinese pairs, nominal wheel radius 0.46 m unless given. All are the nominal values,
+except ``new-0.05``, whose gauge is calibrated (the last paragraph). ``tan(gamma_e)`` is
+EN 15302's equivalent conicity (:meth:`ContactTable.conicity`), the flange contact the
+smallest lateral displacement with a contact angle above 1 rad
+(:meth:`ContactTable.flange_contact_onset`), both on the full table (2e-5 m steps).
+
+The Chinese pairs (``../shared/reference/chinese-network.md``): LMA and 60N built from
+their arc definitions (:mod:`ttb_env.contact.chinese_profiles`); S1002CN is the S1002
+shape on the Chinese wheelset (1353 mm back-to-back, rolling circle 70 mm from the back
+face). Their conicity from 1 to 4 mm: 0.026 / 0.026 / 0.029 / 0.032 (LMA) and 0.020 /
+0.021 / 0.023 / 0.025 (S1002CN), the low conicity of new wheels on 60N.
 
 **Why ``new`` is not calibrated to the study's 0.05 (issue 7).** The vessel-collision
 case study gives "about 0.05" for its new S1002 / UIC60 1:20 pair (and ~0.15 worn). The
@@ -65,15 +77,22 @@ from pathlib import Path
 
 import numpy as np
 
-from ..checks import BACK_TO_BACK_RANGE_MM, GAUGE_RANGE_MM, choice, number
+from ..checks import (BACK_TO_BACK_RANGE_CN_MM, BACK_TO_BACK_RANGE_MM, GAUGE_RANGE_MM, choice,
+                      number)
 from ..registry import PROFILE_PAIRS
+from .chinese_profiles import lma_wheel, rail_60n
 from .geometry import ContactTable, Materials, contact_table
 from .profiles import (Profile, rail_60e1, read_profile_csv, read_simpack_profile, s1002_wheel,
                        worn_wheel)
 
 #: wheels and rails the toolkit builds itself (else a profile file)
-WHEELS = ("S1002", "S1002-worn")
-RAILS = ("60E1",)
+WHEELS = ("S1002", "S1002-worn", "LMA", "S1002CN")
+RAILS = ("60E1", "60N")
+#: the wheels of Chinese wheelsets, whose back-to-back distance follows TB/T (1353 mm)
+CHINESE_WHEELS = ("LMA", "S1002CN")
+#: depth of the gauge point below the top of a built rail (m): EN 13848-1's 14 mm for
+#: 60E1, the Chinese practice's 16 mm for 60N
+GAUGE_HEIGHTS = {"60E1": 0.014, "60N": 0.016}
 INCLINATIONS = {"1:20": 1 / 20, "1:30": 1 / 30, "1:40": 1 / 40, "0": 0.0}
 
 
@@ -84,17 +103,21 @@ class ProfilePair:
     Attributes
     ----------
     wheel : str
-        ``"S1002"``, ``"S1002-worn"`` (:func:`~ttb_env.contact.profiles.worn_wheel`) or a
-        wheel profile file (SIMPACK ``.prw`` or the CSV ``ttb contact`` reads).
+        ``"S1002"``, ``"S1002-worn"`` (:func:`~ttb_env.contact.profiles.worn_wheel`),
+        ``"LMA"`` (:func:`~ttb_env.contact.chinese_profiles.lma_wheel`), ``"S1002CN"``
+        (the S1002 shape on a Chinese wheelset: its back-to-back distance is the pair's)
+        or a wheel profile file (SIMPACK ``.prw`` or the CSV ``ttb contact`` reads).
     rail : str
-        ``"60E1"`` or a rail profile file (``.prr`` or CSV).
+        ``"60E1"``, ``"60N"`` (:func:`~ttb_env.contact.chinese_profiles.rail_60n`) or a
+        rail profile file (``.prr`` or CSV).
     inclination : str
-        Rail cant of a built 60E1: ``"1:20"``, ``"1:30"``, ``"1:40"`` or ``"0"`` (a
-        ``.prr`` file is canted already).
+        Rail cant of a built 60E1 or 60N: ``"1:20"``, ``"1:30"``, ``"1:40"`` or ``"0"``
+        (a ``.prr`` file is canted already).
     gauge_mm, back_to_back_mm : float
-        Track gauge, 14 mm below the top of rail (EN 13848-1), and the wheelset's
-        flange-back distance (EN 13260), mm. A CSV profile carries its own placement
-        and ignores them.
+        Track gauge, 14 mm below the top of rail (EN 13848-1; 16 mm for 60N, the
+        Chinese practice), and the wheelset's flange-back distance (EN 13260's
+        1357-1363 mm; TB/T's 1350-1356 mm for LMA and S1002CN and for a wheel file on
+        60N), mm. A CSV profile carries its own placement and ignores them.
     note : str
         Where the pair comes from, or how it was chosen.
     """
@@ -114,12 +137,21 @@ class ProfilePair:
         fb, g = self.back_to_back_mm * 1e-3, self.gauge_mm * 1e-3
         if self.wheel == "S1002":
             wheel = s1002_wheel(r0, flange_back_distance=fb)
+        elif self.wheel == "S1002CN":
+            wheel = replace(s1002_wheel(r0, flange_back_distance=fb), name="S1002CN")
         elif self.wheel == "S1002-worn":
             wheel = worn_wheel(r0, flange_back_distance=fb)
+        elif self.wheel == "LMA":
+            wheel = lma_wheel(r0, flange_back_distance=fb)
         else:
             wheel = read_profile(self.wheel, r0=r0, flange_back_distance=fb, gauge=g)
-        rail = (rail_60e1(INCLINATIONS[self.inclination], gauge=g) if self.rail == "60E1"
-                else read_profile(self.rail, r0=r0, flange_back_distance=fb, gauge=g))
+        inc = INCLINATIONS[self.inclination]
+        if self.rail == "60E1":
+            rail = rail_60e1(inc, gauge=g, gauge_height=GAUGE_HEIGHTS["60E1"])
+        elif self.rail == "60N":
+            rail = rail_60n(inc, gauge=g, gauge_height=GAUGE_HEIGHTS["60N"])
+        else:
+            rail = read_profile(self.rail, r0=r0, flange_back_distance=fb, gauge=g)
         if wheel.kind != "wheel" or rail.kind != "rail":
             raise ValueError(f"profile pair: {self.wheel!r} is a {wheel.kind} and {self.rail!r} "
                              f"a {rail.kind} profile; give a wheel and a rail")
@@ -139,15 +171,24 @@ def read_profile(path: str | Path, *, r0: float = 0.46, flange_back_distance: fl
     return read_profile_csv(p)
 
 
+def back_to_back_range_mm(pair: ProfilePair) -> tuple[float, float]:
+    """The back-to-back range (mm) of the pair's wheelset standard: TB/T's for the
+    Chinese wheels (LMA, S1002CN) and for a wheel file on 60N, else EN 13260's."""
+    chinese = pair.wheel in CHINESE_WHEELS or (pair.wheel not in WHEELS and pair.rail == "60N")
+    return BACK_TO_BACK_RANGE_CN_MM if chinese else BACK_TO_BACK_RANGE_MM
+
+
 def check_pair(pair: ProfilePair, prefix: str = "contact") -> None:
-    """Refuse a pair outside the standards, naming the key, the value and the range."""
+    """Refuse a pair outside the standards, naming the key, the value and the range
+    (the back-to-back range by the wheelset's standard, :func:`back_to_back_range_mm`)."""
     for key, value, built in (("wheel_file", pair.wheel, WHEELS), ("rail_file", pair.rail, RAILS)):
         if value not in built and not Path(value).is_file():
             raise ValueError(f"{prefix}.{key} = {value!r}: one of {', '.join(built)} or an "
                              "existing profile file (.prw / .prr or CSV)")
     choice(f"{prefix}.rail_inclination", pair.inclination, tuple(INCLINATIONS))
     number(f"{prefix}.gauge_mm", pair.gauge_mm, *GAUGE_RANGE_MM, unit="mm")
-    number(f"{prefix}.back_to_back_mm", pair.back_to_back_mm, *BACK_TO_BACK_RANGE_MM, unit="mm")
+    number(f"{prefix}.back_to_back_mm", pair.back_to_back_mm, *back_to_back_range_mm(pair),
+           unit="mm")
 
 
 # the named pairs (ttb_env.registry.PROFILE_PAIRS), one entry each
@@ -169,6 +210,20 @@ PROFILE_PAIRS.register("new-0.05", ProfilePair(
     "S1002", "60E1", "1:40", 1440.3, 1360.0,
     note="CALIBRATED: S1002 / 60E1 at 1:40 with the gauge (1440.3 mm, EN 13848-5 range) "
          "fitted to the case-A study's new-pair conicity 0.05 at 3 mm (0.051)"))
+
+# the Chinese network's new-wheel pairs (../shared/reference/chinese-network.md): LMA
+# (CRH2 / CRH380A / CR400AF) and S1002CN (CRH3C / CRH380B) on 60N at 1:40, gauge 1435 mm
+# measured 16 mm below the top, back-to-back 1353 mm, rolling circle 70 mm from the back
+PROFILE_PAIRS.register("lma-60n", ProfilePair(
+    "LMA", "60N", "1:40", 1435.0, 1353.0,
+    note="Chinese high-speed: LMA / 60N at 1:40, gauge 1435 mm (16 mm below the top), "
+         "back-to-back 1353 mm (TB/T); profiles from their arc definitions "
+         "(../shared/reference/chinese-network.md)"))
+PROFILE_PAIRS.register("s1002cn-60n", ProfilePair(
+    "S1002CN", "60N", "1:40", 1435.0, 1353.0,
+    note="Chinese high-speed: S1002CN (the S1002 shape on a 1353 mm wheelset) / 60N at "
+         "1:40, gauge 1435 mm (16 mm below the top); profiles from their definitions "
+         "(../shared/reference/chinese-network.md)"))
 
 PAIRS = tuple(PROFILE_PAIRS)
 """The bundled pair names (the registry may hold more)."""
