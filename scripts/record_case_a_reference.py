@@ -6,7 +6,11 @@ Runs the bundled case-A scenario (8 coaches, 150 km/h, 40 MN, defaults) for barg
 bulb impacts on the new and worn profiles and writes, per run, the safety indices
 (processed and raw) and the coupling counters, with the commit of the code that
 computed them. The test record is made without the random irregularity
-(``--extra "track.irregularity='none'"``): see ``tests/test_engine_reference.py``. ``tests/test_engine_reference.py`` compares the current step with it.
+(``--extra "track.irregularity='none'" "solver.deck_longitudinal_loads=false"``): see
+``tests/test_engine_reference.py``, which compares the current step with it.
+``--sensitivity TOL ...`` reruns every run at those coupling tolerances into the record's
+``sensitivity`` block: an index that moves by more than the test's 0.5 % between them is
+decided by flange contact, not reproducible by any single run, and is not compared.
 """
 from __future__ import annotations
 
@@ -43,6 +47,8 @@ def main() -> None:
     ap.add_argument("--out", default="tests/data/case_a_reference.json")
     ap.add_argument("--extra", nargs="*", default=[], help="overrides added to every run")
     ap.add_argument("--only", nargs="*", default=None, help="run only these (names of RUNS)")
+    ap.add_argument("--sensitivity", nargs="*", type=float, default=[],
+                    help="coupling tolerances to rerun every run at (the sensitivity block)")
     args = ap.parse_args()
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], capture_output=True,
                             text=True, check=True).stdout.strip()
@@ -56,6 +62,17 @@ def main() -> None:
         out["runs"][name] = {"overrides": ov, "indices": indices(t),
                              "coupling": t["coupling"], "wall_time_s": summary["wall_time_s"]}
         print(name, json.dumps(out["runs"][name]["indices"]), flush=True)
+    if args.sensitivity:
+        out["sensitivity"] = {"note": "the same runs at other coupling tolerances "
+                                      f"({', '.join(f'{t:g}' for t in args.sensitivity)}), "
+                                      "by this solver", "runs": {}}
+        for name in out["runs"]:
+            for tol in args.sensitivity:
+                ov = RUNS[name] + [f"solver.coupling_tol={tol!r}"]
+                t = run_train(load("sea-bridge-ship-impact", COMMON + args.extra + ov)).summary["train"]
+                out["sensitivity"]["runs"].setdefault(name, []).append(
+                    {"coupling_tol": tol, "indices": indices(t)})
+                print(name, tol, json.dumps(indices(t)), flush=True)
     Path(args.out).write_text(json.dumps(out, indent=1) + "\n")
 
 

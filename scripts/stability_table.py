@@ -1,7 +1,9 @@
 """The running-stability table of docs/stability.md: every bundled coach type on every
 profile pair its scenarios and environments use, linear critical speed (3 mm
-quasi-linearisation) and nonlinear critical speed (bisection from a 3 mm perturbation
-of every wheelset, 12 s on tangent track), against 1.1 times the highest speed used.
+quasi-linearisation on the pair's equivalent geometry) and nonlinear critical speed
+(bisection from a 3 mm perturbation of every wheelset, 12 s on tangent track, then a
+ramp-down from the limit cycle where one is found), against 1.1 times the highest speed
+used. Each row is printed as it finishes.
 
     python scripts/stability_table.py [--out docs/stability_table.json] [--no-nonlinear]
 """
@@ -15,17 +17,20 @@ import time
 import numpy as np
 
 from ttb_env.contact import named_table
-from ttb_env.critical_speed import nonlinear_critical_speed
+from ttb_env.critical_speed import nonlinear_critical_speed, ramp_down
 from ttb_env.vehicle import COACHES, TRAINS, build_coach
 from ttb_env.vehicle.stability import LinearStability
 
 # train, profile pairs used, highest bundled speed (km/h) and where it is used
 REQUIRED = [
-    ("case-a-double-deck", ("new", "worn"), 216.0, "case A run matrix and ship-impact env"),
-    ("crh2", ("new",), 300.0, "case B"),
-    ("crh3", ("new",), 300.0, "case B"),
-    ("metro-a", ("new",), 160.0, "case C"),
-    ("metro-b-case-d", ("new",), 90.0, "case D"),
+    ("case-a-double-deck", ("new-0.05", "worn"), 216.0, "case A run matrix and ship-impact env"),
+    ("case-a-double-deck", ("new",), 216.0, "ship-impact-v1 (its bundled surrogate's pair)"),
+    ("crh2", ("lma-60n",), 300.0, "case B"),
+    ("crh3", ("s1002cn-60n",), 300.0, "case B"),
+    ("metro-a", ("lma-60n",), 160.0, "cases C and E"),
+    ("metro-b-case-d", ("lma-60n",), 90.0, "case D"),
+    ("case-a-double-deck-table-a1", ("new-0.05", "worn"), 216.0,
+     "what-if: Table A1's yaw damping as a dashpot"),
     ("manchester-benchmark", ("mbench",), None, "reference vehicle (no scenario)"),
     ("high-speed-mpe2019", ("new",), None, "no bundled scenario uses it"),
 ]
@@ -61,7 +66,13 @@ def main(argv=None) -> int:
                                nonlinear_upper_kmh=hi * 3.6,
                                limit_cycle_mm=(above[0].amplitude_m * 1e3 if above else None),
                                limit_cycle_hz=(above[0].frequency_hz if above else None))
-                crit = [row["linear_kmh"]] + ([row["nonlinear_kmh"]] if "nonlinear_kmh" in row else [])
+                    if above and not above[0].derailed:
+                        # the cycle's own existence: ramp down from it (2 km/h steps)
+                        rd = ramp_down(coach, pair, above[0].speed_m_s, 2 / 3.6, hold_s=6.0)
+                        v_rd = rd["critical_speed_m_s"]
+                        row["ramp_down_kmh"] = v_rd * 3.6 if v_rd else None
+                crit = [row["linear_kmh"]] + [row[k] for k in ("nonlinear_kmh", "ramp_down_kmh")
+                                              if row.get(k) is not None]
                 crit = [c if np.isfinite(c) else np.inf for c in crit]
                 row["pass"] = None if v_req is None else bool(min(crit) >= v_req)
                 rows.append(row)

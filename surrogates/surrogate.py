@@ -26,6 +26,7 @@ from pathlib import Path
 import numpy as np
 
 from ttb_env import __version__ as PACKAGE_VERSION
+from ttb_env.checks import warn_solver_version
 from ttb_env.solver import SOLVER_VERSION
 
 from .models import ESTIMATORS
@@ -348,6 +349,8 @@ class Surrogate:
         est = ESTIMATORS[meta["estimator"]].from_state(tensors, meta["estimator_state"])
         params = [Parameter.from_dict(d) for d in meta["inputs"]]
         rest = {k: v for k, v in meta.items() if k not in ("inputs", "outputs", "estimator_state")}
+        warn_solver_version(f"surrogate {path}", meta.get("solver_version"),
+                            meta.get("rebuild", "its campaign and 'ttb surrogate train'"))
         return cls(params, meta["outputs"], est, rest)
 
 

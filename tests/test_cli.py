@@ -165,14 +165,18 @@ def test_run_train_json_out_and_plot(tmp_path, capsys):
 def test_vehicle_stability_json_reports_the_critical_speed_and_mode(capsys, tmp_path):
     from ttb.cli import main
 
-    rc = main(["vehicle", "case-a-motor", "--stability", "--profile", "worn", "--speeds",
-               "40:200:9", "--json", "--plot", str(tmp_path)])
+    # Table A1's yaw damping as a dashpot (the what-if coach) hunts on the worn pair
+    # (92 km/h, docs/stability.md)
+    rc = main(["vehicle", "case-a-motor-table-a1", "--stability", "--profile", "worn",
+               "--speeds", "40:200:9", "--json", "--plot", str(tmp_path)])
     assert rc == 0
     out = json.loads(capsys.readouterr().out)
     (item,) = out["coaches"]
     assert 40 < item["critical_speed_kmh"] < 200 and "bogie" in item["mode"]
     assert item["contact"]["conicity"] > 0.1
-    assert (tmp_path / "root_locus_case-a-motor_worn.png").stat().st_size > 0
+    assert item["contact"]["effective_conicity"] == pytest.approx(item["contact"]["conicity"],
+                                                                  rel=1e-4)
+    assert (tmp_path / "root_locus_case-a-motor-table-a1_worn.png").stat().st_size > 0
 
 
 @pytest.mark.parametrize("argv, needle", [

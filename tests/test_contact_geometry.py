@@ -131,7 +131,13 @@ def test_named_pairs_conicity():
     assert new.Yc[i0, 0, 0] * 1e3 == pytest.approx(763.5, abs=0.5)
     for amp_mm, ref in ((1, 0.0090), (2, 0.0091), (3, 0.0094), (4, 0.0097)):
         assert new.conicity(amp_mm * 1e-3) == pytest.approx(ref, abs=0.001), amp_mm
-    assert worn.conicity(3e-3) == pytest.approx(0.15, abs=0.02)       # case A: "about 0.15"
+    # case A's worn pair on case A's track (new-0.05's): its band slope is calibrated to
+    # 0.150 at 3 mm (scripts/calibrate_worn_pair.py); the straight band holds it from 1
+    # to 5 mm (a cone on a convex head), and the flange comes 0.4 mm earlier than new
+    for amp_mm in (1, 2, 3, 4, 5):
+        assert worn.conicity(amp_mm * 1e-3) == pytest.approx(0.150, abs=0.001), amp_mm
+    assert worn.flange_contact_onset() * 1e3 == pytest.approx(8.48, abs=0.03)
+    assert named_table("new-0.05").flange_contact_onset() * 1e3 == pytest.approx(8.90, abs=0.03)
     # S1002 / UIC60 1:40 at 1435 / 1360 mm: 0.15 to 0.25 in the literature
     assert named_table("mbench").conicity(3e-3) == pytest.approx(0.18, abs=0.02)
 

@@ -69,9 +69,10 @@ def test_a_new_excitation_changes_force_and_onset_without_a_rebuild(case):
 def test_equilibrium_start_anywhere_keeps_static_loads_on_rigid_level_track(x0):
     # no irregularity, no event: a train started anywhere on the approach stays in its
     # rolling equilibrium (the coach is 26.4 m long: every wheel off the deck): forces
-    # constant to round-off, Q = Q0 but for the spin-creep share (6e-5 here)
+    # constant to round-off, Q = Q0 but for the spin-creep share (6e-5 on the 1:20 pair
+    # `new`, whose contact angle it scales with)
     s = load("sea-bridge-ship-impact", ["event.type='none'", "train.n_coaches=1",
-                                        "track.irregularity='none'"])
+                                        "track.irregularity='none'", "contact.profile='new'"])
     _, model = build_train_model(s)
     ex = excitation_for(s, model)
     res = simulate(model, ex, initial_state(model, 150 / 3.6, x0), 100)

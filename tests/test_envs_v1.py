@@ -41,6 +41,8 @@ def test_gymnasium_and_sb3_checkers_pass(fidelity):
     env = _make(fidelity=fidelity, render_mode="rgb_array", **kw)
     with warnings.catch_warnings():
         warnings.simplefilter("error")
+        # the bundled surrogate says when it was built by another solver (until rebuilt)
+        warnings.filterwarnings("ignore", message=".*was built with solver", category=UserWarning)
         gym_check_env(env.unwrapped, skip_render_check=False)
         sb3_check_env(env.unwrapped, warn=True)
     env.close()

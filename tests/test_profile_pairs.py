@@ -35,7 +35,14 @@ def test_a_scenario_changes_the_parts_of_its_named_pair():
     assert name == "mbench[gauge_mm=1440.0]"
     assert (pair.wheel, pair.rail, pair.inclination, pair.gauge_mm, pair.back_to_back_mm) == (
         "S1002", "60E1", "1:40", 1440.0, 1360.0)
-    assert pair_for(load("sea-bridge-ship-impact").contact)[0] == "new"
+    assert pair_for(load("sea-bridge-ship-impact").contact)[0] == "new-0.05"   # case A's
+    # "train": the consist's own pair (case B's CRH2 on LMA / 60N, CRH3 on S1002CN / 60N)
+    b = load("rigid-frame-pier-thermal")
+    assert b.contact.profile == "train"
+    assert pair_for(b.contact, b.train.consist)[0] == "lma-60n"
+    assert pair_for(b.contact, "crh3")[0] == "s1002cn-60n"
+    with pytest.raises(ValueError, match="consist"):
+        pair_for(b.contact)
 
 
 def test_the_conicity_depends_on_the_gauge_minus_the_back_to_back():
@@ -50,7 +57,7 @@ def test_a_profile_file_stands_for_the_built_profile(tmp_path):
     f = tmp_path / "s1002.csv"
     f.write_text("# kind = wheel\ns_mm,value_mm\n" + "\n".join(
         f"{s * 1e3:.6f},{v * 1e3:.6f}" for s, v in zip(wheel.s[::5], wheel.value[::5])))
-    s = load("sea-bridge-ship-impact", [f"contact.wheel_file='{f}'"])
+    s = load("sea-bridge-ship-impact", ["contact.profile='new'", f"contact.wheel_file='{f}'"])
     name, pair = pair_for(s.contact)
     assert pair.wheel == str(f) and name.startswith("new[wheel=")
     assert _conicity(pair) == pytest.approx(_conicity(ProfilePair("S1002", "60E1", "1:20")),

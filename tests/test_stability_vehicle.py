@@ -22,33 +22,11 @@ gravitational roll terms (``m g h``), the toolkit's suspension being springs onl
 import numpy as np
 import pytest
 
-from ttb_env.contact import ContactTable, Materials
+from ttb_env.contact import Materials
 from ttb_env.vehicle import COACHES, build_coach
 from ttb_env.vehicle.stability import LinearStability
 
-R0, B = 0.46, 0.75             # rolling radius, half the contact-point distance (m)
-A_COEF, C11 = 1.4e-4, 4.0      # ellipse semi-axis per N^(1/3) (circular), Kalker C11 = C22
-
-
-def _textbook_table(lam: float, eps: float, y_max=0.01, dy=2e-5) -> ContactTable:
-    """The textbook wheelset as a contact table: ``r = r0 +- lam y``, contact angle
-    ``+-eps y`` (climbing positive on both sides), contact points at ``+-b`` from the
-    wheelset centre, a circular Hertz patch, Kalker ``C11 = C22``, no spin coefficient."""
-    y = np.arange(-y_max, y_max + 0.5 * dy, dy)
-    n = y.size
-    shp = (n, 2, 2)
-    f = {k: np.full(shp, np.nan) for k in ("delta", "r", "Yc", "A", "B", "C_H", "a_coef",
-                                           "b_coef", "C11", "C22", "C23")}
-    gap = np.full(shp, np.inf)
-    gap[:, :, 0] = 0.0
-    f["delta"][:, 0, 0], f["delta"][:, 1, 0] = eps * y, -eps * y
-    f["r"][:, 0, 0], f["r"][:, 1, 0] = R0 + lam * y, R0 - lam * y
-    f["Yc"][:, 0, 0], f["Yc"][:, 1, 0] = y + B, y - B
-    for k, v in (("A", 1.0), ("B", 1.0), ("C_H", 1.0e11), ("a_coef", A_COEF),
-                 ("b_coef", A_COEF), ("C11", C11), ("C22", C11), ("C23", 0.0)):
-        f[k][:, :, 0] = v
-    return ContactTable(y=y, z0=np.zeros(n), phi0=np.zeros(n), gap=gap, r0=R0,
-                        materials=Materials(), name="textbook", **f)
+from textbook_wheelset import A_COEF, B, C11, R0, textbook_table
 
 
 # the 17 dofs: car body (y, roll, yaw), bogie 1, bogie 2, then wheelsets 1-4 (y, yaw)
@@ -61,9 +39,11 @@ def _i_wheelset(w: int) -> tuple[int, int]:
 
 
 def textbook_matrices(p, f11: float, f22: float, lam: float, k_g: float, V: float):
-    """``M``, ``C``, ``K`` of the 17-dof model of coach parameters ``p`` at speed ``V``."""
+    """``M``, ``C``, ``K`` of the 17-dof model of coach parameters ``p`` at speed ``V``,
+    and its Maxwell dampers: (rows, series stiffness, low-velocity slope)."""
     n = 17
     M, C, K = (np.zeros((n, n)) for _ in range(3))
+    maxwell = []
     lc, lt = p.half_bogie_distance, p.half_wheelbase
     x_bogie = (lc, -lc)
     for b, (m, inertia) in enumerate([(p.m_c, p.I_c)] + [(p.m_b, p.I_b)] * 2):
@@ -79,6 +59,18 @@ def textbook_matrices(p, f11: float, f22: float, lam: float, k_g: float, V: floa
             g[i] += v
         K[:] += k * np.outer(g, g)
         C[:] += c * np.outer(g, g)
+
+    def damper(row: dict, count: int, d) -> None:
+        """``count`` hydraulic dampers on one elongation: a dashpot at the law's
+        low-velocity slope, in series with its stiffness (a Maxwell element)."""
+        c0 = count * d.force_N[0] / d.velocity_m_s[0]
+        if np.isinf(d.series_stiffness_N_m):
+            element(row, 0.0, c0)
+            return
+        g = np.zeros(n)
+        for i, v in row.items():
+            g[i] += v
+        maxwell.append((g, count * d.series_stiffness_N_m, c0))
 
     kx, ky, kz = p.k_s
     cx, cy, cz = p.c_s
@@ -96,6 +88,14 @@ def textbook_matrices(p, f11: float, f22: float, lam: float, k_g: float, V: floa
             element({rc: d, rb: -d}, kz, cz)
         element({pb: 1.0, pc: -1.0}, 0.0, p.yaw_damping)
         element({rb: 1.0, rc: -1.0}, p.anti_roll, 0.0)
+        for d in p.dampers:
+            if d.axis == "x":          # a yaw damper each side: stroke -s a (psi_c - psi_b)
+                for s in (1.0, -1.0):
+                    a = s * d.half_span_m
+                    damper({pc: -a, pb: a}, d.per_bogie // 2, d)
+            else:                      # a lateral damper at its height, bogie centre
+                damper({yc: 1.0, rc: -(d.height_m - p.h_c), pc: xb, yb: -1.0,
+                        rb: d.height_m - p.h_b}, d.per_bogie, d)
         for w in ((0, 1) if b == 1 else (2, 3)):
             yw, pw = _i_wheelset(w)
             xw = xb + (lt if w % 2 == 0 else -lt)
@@ -115,24 +115,32 @@ def textbook_matrices(p, f11: float, f22: float, lam: float, k_g: float, V: floa
         K[yw, yw] += k_g
         K[pw, yw] += 2 * f11 * B * lam / R0
         C[pw, pw] += 2 * f11 * B**2 / V
-    return M, C, K
+    return M, C, K, maxwell
 
 
 def textbook_least_damped(p, f11, f22, lam, k_g, V, band=(0.0, 30.0)):
     """(damping ratio, frequency Hz, body 0 car body / 1 a bogie / 3 a wheelset) of
     the least damped mode of the textbook model (the body of its most energetic dof, as
     the toolkit labels a mode) at ``V`` with its frequency in ``band``."""
-    M, C, K = textbook_matrices(p, f11, f22, lam, k_g, V)
-    n = M.shape[0]
+    M, C, K, maxwell = textbook_matrices(p, f11, f22, lam, k_g, V)
+    n, m = M.shape[0], len(maxwell)
     Minv = np.linalg.inv(M)
-    A = np.block([[np.zeros((n, n)), np.eye(n)], [-Minv @ K, -Minv @ C]])
+    # states: q, q', the Maxwell dampers' forces F (F' = k (g q' - F / c0); bodies: -g F)
+    A = np.zeros((2 * n + m, 2 * n + m))
+    A[:n, n:2 * n] = np.eye(n)
+    A[n:2 * n, :n] = -Minv @ K
+    A[n:2 * n, n:2 * n] = -Minv @ C
+    for j, (g, k, c0) in enumerate(maxwell):
+        A[n:2 * n, 2 * n + j] = -Minv @ g
+        A[2 * n + j, n:2 * n] = k * g
+        A[2 * n + j, 2 * n + j] = -k / c0
     s, X = np.linalg.eig(A)
     f = np.abs(s.imag) / (2 * np.pi)
     sel = (s.imag >= 0) & (np.abs(s) > 1e-6) & (f >= band[0]) & (f <= band[1])
     s, X, f = s[sel], X[:, sel], f[sel]
     zeta = -s.real / np.abs(s)
     i = int(np.argmin(zeta))
-    v = X[n:, i]
+    v = X[n:2 * n, i]
     e = np.real(np.conj(v) * (M @ v))
     owner = [0] * 3 + [1] * 6 + [3] * 8        # the body of the dof with most kinetic energy
     return float(zeta[i]), float(f[i]), owner[int(np.argmax(e))]
@@ -156,16 +164,22 @@ _BODY = {"car": 0, "bogie": 1, "wheelset": 3}
     # bogie hunting of the benchmark vehicle (no yaw damper; its car-body yaw, with no
     # secondary damping at all, is unstable from 20 m/s in both models)
     ("manchester-benchmark", 0.15, 8.0, (2.0, 30.0)),
-    # the case-A coach with its published yaw damping: bogie hunting at 3.5 Hz
+    # the case-A coach with Table A1's yaw damping as a rotational dashpot
+    ("case-a-motor-table-a1", 0.15, 8.0, (0.0, 30.0)),
+    # the case-A coach with its Maxwell yaw dampers (series 4 MN/m, Zhai's set)
     ("case-a-motor", 0.15, 8.0, (0.0, 30.0)),
-    # a car-body mode at low conicity (CRH2-geometry car): roll and lateral at 1 Hz
-    ("crh2-motor", 0.02, 2.0, (0.3, 30.0)),
+    # the MPE 2019 Maxwell yaw dampers (blow-off set): car-body roll at low conicity
+    ("high-speed-mpe2019", 0.02, 2.0, (0.3, 30.0)),
+    # CRH2's Maxwell secondary lateral dampers at their height, its yaw dampers left out
+    ("crh2-motor without yaw dampers", 0.15, 8.0, (0.0, 30.0)),
 ])
 def test_vehicle_critical_speed_matches_the_textbook_17_dof_model(coach, lam, eps, band):
     lo, hi = 10.0, 140.0
-    p = COACHES[coach]
+    p = COACHES[coach.split()[0]]
+    if coach.endswith("without yaw dampers"):
+        p = p.with_(dampers=tuple(d for d in p.dampers if d.axis == "y"))
     Q0 = p.static_wheel_load()
-    table = _textbook_table(lam, eps)
+    table = textbook_table(lam, eps)
     ls = LinearStability(build_coach(p), table, amplitude_m=3e-3)
     # the textbook coefficients, from the static load alone
     ab = (A_COEF * np.cbrt(Q0)) ** 2

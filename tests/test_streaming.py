@@ -66,14 +66,15 @@ def test_streaming_wheel_indices_agree_with_the_offline_processing_at_constant_s
     # zero-phase filter's magnitude, and the trailing 2 m mean equals the centred one
     # shifted by a metre, so only the filter delay (a few ms) and the phase distortion
     # of a peak separate them: measured +1.0 % (Y/Q), -0.5 % (dQ/Q0), -0.2 % (H); 3 %
-    # bounds that with room for other seeds, far below a missing filter (raw Y/Q is
-    # several times the processed one here)
+    # bounds that with room for other seeds, far below a missing filter (raw Y/Q is 1.5
+    # times the processed one here, on case A's new-0.05 pair; several times where the
+    # coaches used to hunt into their flanges)
     s, model, res = crossing
     off = train_summary(res, Limits(), "en14363")
     m = _streamed(s, model, res)
     for k in ("max_derailment_coefficient", "max_unloading_ratio", "max_lateral_axle_force_N"):
         assert m[k] == pytest.approx(off[k], rel=0.03), k
-    assert off["raw"]["max_derailment_coefficient"] > 2 * off["max_derailment_coefficient"]
+    assert off["raw"]["max_derailment_coefficient"] > 1.3 * off["max_derailment_coefficient"]
 
 
 def test_streaming_carbody_acceleration_is_the_causal_band_pass(crossing):

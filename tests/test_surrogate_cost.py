@@ -37,7 +37,7 @@ def sur():
 
 @pytest.fixture(scope="module")
 def env():
-    return ShipImpactSpeedControlEnv(coaches=1, approach_m=20.0, piers=(1,),
+    return ShipImpactSpeedControlEnv(coaches=1, approach_m=20.0, piers=(1,), profiles=("new",),
                                      onset_head_x_m=(10.0, 10.0), peak_force_MN=(38.0, 40.0),
                                      unloading_limit=0.79)     # near 0.02 F: p about 1/2
 

@@ -154,7 +154,7 @@ def build_train_model(s: Scenario, solver: str | None = None, progress: bool = F
 
     with stage(f"bridge model ({solver or s.solver.kind} order)", progress):
         cb = compile_bridge(s, solver)
-    from .registry import TRAINS
+    from .registry import PROFILE_PAIRS, TRAINS
 
     n_max = len(TRAINS[s.train.consist].coaches)
     if s.train.n_coaches > n_max:
@@ -165,10 +165,10 @@ def build_train_model(s: Scenario, solver: str | None = None, progress: bool = F
     if len(radii) != 1:
         raise ScenarioError(f"train.consist = {s.train.consist!r}: coaches with different wheel "
                             "radii need one contact table each (not supported)")
-    name, pair = pair_for(s.contact)
+    name, pair = pair_for(s.contact, s.train.consist)
     with stage(f"contact table '{name}'", progress):
         r0 = radii.pop()
-        table = (named_table(name, r0=r0) if name == s.contact.profile
+        table = (named_table(name, r0=r0) if name in PROFILE_PAIRS
                  else pair_table(name, pair, r0=r0))
     with stage(f"coupled model, {train.n_coaches} coaches", progress):
         model = build_model(train, table, cb.structure, cb.sensors, s.solver.dt_s,

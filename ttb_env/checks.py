@@ -63,3 +63,18 @@ def choice(name: str, value, choices: Iterable, *, error: type[Exception] = Valu
     if value not in choices:
         raise error(f"{name} = {value!r}: must be one of {', '.join(map(repr, choices))}")
     return value
+
+
+def warn_solver_version(what: str, recorded: str | None, rebuild: str) -> bool:
+    """Warn (``UserWarning``) that ``what`` was built by another solver version than the
+    installed one, naming both and how to ``rebuild`` it; True if it was."""
+    import warnings
+
+    from .solver import SOLVER_VERSION
+
+    if recorded == SOLVER_VERSION:
+        return False
+    warnings.warn(f"{what} was built with solver {recorded or 'unknown'}, the installed solver "
+                  f"is {SOLVER_VERSION}: its results describe that solver; rebuild it with "
+                  f"{rebuild}", UserWarning, stacklevel=3)
+    return True

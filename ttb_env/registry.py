@@ -107,8 +107,10 @@ class Registry(Mapping):
 COACHES = Registry("coach", "coach", ("ttb_env.vehicle.parameters",))
 #: bundled trains (``train.consist``): :class:`ttb_env.vehicle.parameters.TrainEntry`
 TRAINS = Registry("train", "train.consist", ("ttb_env.vehicle.parameters",))
-#: wheel-rail profile pairs (``contact.profile``): :class:`ttb_env.contact.pairs.ProfilePair`
-PROFILE_PAIRS = Registry("profile pair", "contact.profile", ("ttb_env.contact.pairs",))
+#: wheel-rail profile pairs (``contact.profile``): :class:`ttb_env.contact.pairs.ProfilePair`;
+#: ``"train"``: the pair of the line the train runs on (its ``TrainEntry.profile``)
+PROFILE_PAIRS = Registry("profile pair", "contact.profile", ("ttb_env.contact.pairs",),
+                         fixed=("train",))
 #: track irregularity spectra (``track.irregularity``): their PSD functions
 SPECTRA = Registry("irregularity spectrum", "track.irregularity", ("ttb_env.track.spectra",),
                    fixed=("none",))

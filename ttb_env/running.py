@@ -143,7 +143,7 @@ def _train_run(s: Scenario, cb, model, state, res, t_build: float, progress: boo
                "real_time_factor": float(res.time_s[-1]) / max(res.wall_time_s, 1e-12),
                "bridge": {"sensors": bridge_peaks},
                "train": {"consist": s.train.consist, "n_coaches": model.n_coaches,
-                         "speed_kmh": s.train.speed_kmh, "contact_profile": s.contact.profile,
+                         "speed_kmh": s.train.speed_kmh, "contact_profile": model.table.name,
                          "rail_support": _support_info(model.support),
                          "coupling": {"max_iterations": res.max_iterations,
                                       "max_force_residual_N": res.max_force_residual_N,

@@ -542,20 +542,23 @@ class TrainSpec:
 
 @dataclass(frozen=True)
 class ContactSpec:
-    profile: str = spec("new", choices=PROFILE_PAIRS, doc="wheel-rail profile pair (its parts: "
-                                                          "the five keys below)")
+    profile: str = spec("train", choices=PROFILE_PAIRS,
+                        doc="wheel-rail profile pair (its parts: the five keys below); "
+                            "'train': the pair of the train's line (crh2: lma-60n, crh3: "
+                            "s1002cn-60n, metro cars: lma-60n, case A: new)")
     wheel_file: str = spec("", doc="a wheel profile file (SIMPACK .prw or the CSV 'ttb contact' "
                                    "reads) instead of the pair's wheel; empty: the pair's")
     rail_file: str = spec("", doc="a rail profile file (.prr, canted already, or CSV) instead "
                                   "of the pair's rail; empty: the pair's")
     rail_inclination: str = spec("", choices=("", "1:20", "1:30", "1:40", "0"),
-                                 doc="cant of a built 60E1 rail; empty: the pair's")
+                                 doc="cant of a built 60E1 or 60N rail; empty: the pair's")
     gauge_mm: float = spec(0.0, lo=0.0, hi=GAUGE_RANGE_MM[1], unit="mm",
-                           doc="track gauge 14 mm below the top of rail; 0: the pair's, else "
-                               "EN 13848-5's 1430-1470 mm")
+                           doc="track gauge 14 mm below the top of rail (16 mm for 60N); 0: "
+                               "the pair's, else EN 13848-5's 1430-1470 mm")
     back_to_back_mm: float = spec(0.0, lo=0.0, hi=BACK_TO_BACK_RANGE_MM[1], unit="mm",
                                   doc="wheelset back-to-back distance; 0: the pair's, else "
-                                      "EN 13260's 1357-1363 mm")
+                                      "EN 13260's 1357-1363 mm (TB/T's 1350-1356 mm for "
+                                      "LMA and S1002CN wheels)")
     friction: float = spec(0.3, lo=0, lo_open=True, hi=1.0, unit="-", doc="friction coefficient")
     creep: str = spec("she", choices=("she", "fastsim"),
                       doc="tangential law: Kalker linear + Shen-Hedrick-Elkins, or FASTSIM")
@@ -886,9 +889,13 @@ def _join(prefix: str, name: str) -> str:
 def _check_consistency(s: Scenario) -> None:
     """Cross-field checks: values that are each in range but impossible together."""
     c = s.contact
-    if c.wheel_file or c.rail_file or c.rail_inclination or c.gauge_mm or c.back_to_back_mm:
+    if (c.profile == "train" or c.wheel_file or c.rail_file or c.rail_inclination
+            or c.gauge_mm or c.back_to_back_mm):
         from .contact.pairs import pair_for          # the pair checks its own parts
-        pair_for(c)
+        try:
+            pair_for(c, s.train.consist)
+        except ValueError as exc:
+            raise ScenarioError(str(exc)) from None
     b = s.bridge
     if b.pier_bottom_length_m and not (b.type == "rigid_frame"
                                        and b.rigid_frame.main_pier_type == "double_wall"):

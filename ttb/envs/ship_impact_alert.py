@@ -151,7 +151,7 @@ speed decision per second over an episode of minutes), the limits,
 ``observe_monitoring``     car-body and deck-sensor entries (default True; False zeroes
                            them, so a policy sees the same inputs in both fidelities)
 ``settle_s``               coupled running before the head can reach the bridge (default
-                           :data:`SETTLE_S`, 21.5 s; None: the whole approach coupled)
+                           :data:`SETTLE_S`, 15.0 s; None: the whole approach coupled)
 ``reach_m``                an impact with the head farther than this before the bridge
                            rings down before the train arrives (default :data:`REACH_M`)
 =========================  =================================================================
@@ -174,10 +174,11 @@ from ttb_env.solver import Impact
 
 #: coupled running before the head reaches the bridge (s): the slowest decaying motion
 #: of the case-A coaches at line speed is the car-body lateral mode, -Re(lambda) =
-#: 0.1096 1/s (motor coach) and 0.1204 1/s (trailer), 0.47 Hz (LinearStability on the
-#: new pair, 3 mm); a start transient falls to 10 % in ln(10) / 0.1096 = 21.0 s (876 m
-#: at 150 km/h), rounded up. Checked in tests/test_envs_v1.py.
-SETTLE_S = 21.5
+#: 0.1549 1/s (motor coach) and 0.1673 1/s (trailer), 0.46 Hz (LinearStability on the
+#: new pair, 3 mm, with the coaches' yaw dampers of issue 31); a start transient falls to
+#: 10 % in ln(10) / 0.1549 = 14.9 s (619 m at 150 km/h), rounded up (21.5 s before issue
+#: 31, with the dashpot yaw damping). Checked in tests/test_envs_v1.py.
+SETTLE_S = 15.0
 #: every mode of case A's bridge decays at least as exp(-alpha t / 2) (Rayleigh
 #: damping, alpha = 0.1 1/s): to 5 % in 60 s, 2500 m at line speed; an impact with the
 #: head farther than 2500 m + 21 s at line speed before the bridge has rung down when
@@ -196,7 +197,11 @@ class ShipImpactAlertEnv(SpeedControlEnv):
     """See the module docstring."""
 
     #: v1's values of the shared loop's arguments (``ttb env info`` reports them)
-    DEFAULTS = {"coaches": 2, "control_interval_s": 1.0, "settle_s": SETTLE_S, "reach_m": REACH_M}
+    # profiles: the pair its bundled surrogate and policies were built on ("new", case A's
+    # default before issue 31 put case A on one track, new-0.05 and worn); the rebuild
+    # (issue 33) retrains them on case A's pairs
+    DEFAULTS = {"coaches": 2, "control_interval_s": 1.0, "settle_s": SETTLE_S, "reach_m": REACH_M,
+                "profiles": ("new",)}
     #: shared-loop arguments v1 refuses (it places the train from the alert's timing)
     REFUSED = ("approach_m",)
 

@@ -18,6 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from ttb_env import __version__
+from ttb_env.checks import warn_solver_version
+from ttb_env.solver import SOLVER_VERSION
 from ttb_env.cli_options import input_file, nonnegative_int, output_dir, positive_int
 
 from ..envs import ENTRY_POINTS, ENV_IDS
@@ -132,6 +134,7 @@ def save_policy(model, out: Path, meta: dict) -> None:
     tmp.mkdir(parents=True)
     torch.save(model.policy.state_dict(), tmp / "policy.pt")
     meta = dict(meta, num_timesteps=int(model.num_timesteps), package_version=__version__,
+                solver_version=SOLVER_VERSION,
                 saved_unix=time.time())
     if hasattr(model, "lagrangian_multiplier"):
         meta["lagrangian_multiplier"] = float(model.lagrangian_multiplier)
@@ -219,6 +222,8 @@ def load_policy(path: str | Path, env, env_id: str | None = None, kw: dict | Non
     def act(obs):
         return model.predict(obs, deterministic=True)[0]
 
+    warn_solver_version(f"policy {path}", meta.get("solver_version"),
+                        meta.get("trained_by", "'ttb rl train'"))
     act.metadata = meta
     return act
 

@@ -11,7 +11,7 @@ gauge and the wheelset's back-to-back distance. The named pairs are entries of
 | name | wheel | rail | gauge | back-to-back | tan(gamma_e), 3 mm | flange contact | case |
 |---|---|---|---|---|---|---|---|
 | ``new`` | S1002 | 60E1, 1:20 | 1435 mm | 1360 mm | 0.0094 | 6.38 mm | A new (study: ~0.05, below) |
-| ``worn`` | S1002 worn (:func:`worn_wheel`) | 60E1, 1:20 | 1435 mm | 1360 mm | 0.156 | 6.26 mm | A worn |
+| ``worn`` | S1002 hollow-worn (:func:`worn_wheel`) | 60E1, 1:40 | 1440.3 mm | 1360 mm | 0.150 | 8.48 mm | A worn, on A's track (new-0.05's) |
 | ``mbench`` | S1002 | 60E1, 1:40 | 1435 mm | 1360 mm | 0.18 | 6.26 mm | Manchester benchmark |
 | ``new-0.05`` | S1002 | 60E1, 1:40 | 1440.3 mm | 1360 mm | 0.051 | 8.90 mm | A new, calibrated to the study's 0.05 (below) |
 | ``lma-60n`` | LMA | 60N, 1:40 | 1435 mm | 1353 mm | 0.029 | 9.62 mm | Chinese high-speed (CRH2, CRH380A, CR400AF), new wheels |
@@ -20,7 +20,9 @@ gauge and the wheelset's back-to-back distance. The named pairs are entries of
 Gauge measured 14 mm below the top of rail (EN 13848-1), 16 mm for 60N (Chinese
 practice), flange-back (back-to-back) distance per EN 13260, 1353 mm (TB/T practice) on
 the Chinese pairs, nominal wheel radius 0.46 m unless given. All are the nominal values,
-except ``new-0.05``, whose gauge is calibrated (the last paragraph). ``tan(gamma_e)`` is
+except ``new-0.05``, whose gauge is calibrated (the last paragraph), and ``worn``, which
+runs on that same track (its band slope calibrated to 0.15, ``scripts/
+calibrate_worn_pair.py``). ``tan(gamma_e)`` is
 EN 15302's equivalent conicity (:meth:`ContactTable.conicity`), the flange contact the
 smallest lateral displacement with a contact angle above 1 rad
 (:meth:`ContactTable.flange_contact_onset`), both on the full table (2e-5 m steps).
@@ -53,9 +55,9 @@ from 3.0 mm) and the value jumps, 0.03 to 0.05 depending on the table step: a fl
 contact artefact at a limit value, not a tread conicity, so it is not used. Conclusion:
 0.05 +- 0.01 cannot be reached with standard-conform gauge and back-to-back values (the
 paper does not say how its value was obtained: measured or ground profiles, or another
-method, would explain it). ``worn`` (tuned at 1435/1360) is in turn very
-sensitive to the gauge (0.124 at 1437 mm, 0.093 at 1438 mm), another reason to keep both
-pairs at the nominal values.
+method, would explain it). (The earlier ``worn``, tuned on this 1:20 track, was very
+sensitive to the gauge: 0.124 at 1437 mm, 0.093 at 1438 mm; issue 31 moved it onto case
+A's 1:40 track, next paragraph.)
 
 **The calibrated pair ``new-0.05`` (issue 22).** The 1:20 conclusion stands. At 1:40 the
 pair gives 0.18 at 1435 / 1360 mm and falls as the gauge widens: the centred contact
@@ -66,8 +68,14 @@ not a standard cant for 60E1. The conicity depends on the gauge minus the back-t
 only, so the back-to-back stays at its nominal 1360 mm.
 
 The flank is steep: 0.055 at 0.1 mm narrower, 0.044 at 0.1 mm wider. The pair reproduces
-the study's number; it does not describe a robust track state. ``docs/case-a.md`` runs
-the case-A matrix with it beside ``new``; the scenario's default stays ``new``.
+the study's number; it does not describe a robust track state.
+
+**Case A on one track (issue 31).** Case A runs the study's two conicities on one track,
+``new-0.05`` (new S1002, 0.051) and ``worn`` (the hollow-worn S1002 on the same rail,
+inclination and gauge, 0.150): the scenario's default is ``new-0.05``. On the earlier
+``worn`` track (1:20, 1435 mm) the worn wheel met its flange 2.6 mm before the new pair's
+did, and that clearance, not the conicity, decided the comparison; on one track the two
+pairs reach flange contact at 8.48 and 8.90 mm.
 """
 from __future__ import annotations
 
@@ -196,7 +204,10 @@ PROFILE_PAIRS.register("new", ProfilePair(
     "S1002", "60E1", "1:20", note="case A new: S1002 / 60E1 at 1:20, nominal gauge and "
     "back-to-back (tan(gamma_e) 0.0094 at 3 mm; the study's ~0.05 is out of reach, above)"))
 PROFILE_PAIRS.register("worn", ProfilePair(
-    "S1002-worn", "60E1", "1:20", note="case A worn: the worn S1002 tuned to 0.156 at 3 mm"))
+    "S1002-worn", "60E1", "1:40", 1440.3, 1360.0,
+    note="case A worn: the hollow-worn S1002 (band slope CALIBRATED to 0.150 at 3 mm) on "
+         "case A's track, the new-0.05 pair's (60E1 1:40, gauge 1440.3 mm): a track does "
+         "not change when the wheels wear"))
 PROFILE_PAIRS.register("mbench", ProfilePair(
     "S1002", "60E1", "1:40", note="Manchester benchmark: S1002 / 60E1 at 1:40 (0.18)"))
 # CALIBRATED (scripts/calibrate_new_pair.py): the case-A study gives ~0.05 for its new pair
@@ -234,10 +245,22 @@ def profile_pair(name: str, r0: float = 0.46) -> tuple[Profile, Profile]:
     return PROFILE_PAIRS.get_entry(name).profiles(r0)
 
 
-def pair_for(contact) -> tuple[str, ProfilePair]:
-    """The name and pair of a scenario's ``contact`` table: ``contact.profile`` with any of
-    its parts changed by ``contact.wheel_file``, ``rail_file``, ``rail_inclination``,
+def pair_for(contact, consist: str | None = None) -> tuple[str, ProfilePair]:
+    """The name and pair of a scenario's ``contact`` table: ``contact.profile`` (``"train"``:
+    the pair of the train ``consist``'s line, its ``TrainEntry.profile``) with any of its
+    parts changed by ``contact.wheel_file``, ``rail_file``, ``rail_inclination``,
     ``gauge_mm`` and ``back_to_back_mm`` (empty or 0: the named pair's)."""
+    name = contact.profile
+    if name == "train":
+        from ..registry import TRAINS
+
+        if consist is None:
+            raise ValueError("contact.profile = 'train': the train's pair needs its consist")
+        name = TRAINS.get_entry(consist).profile
+        if name not in PROFILE_PAIRS:
+            raise ValueError(f"contact.profile = 'train': the '{consist}' train's pair "
+                             f"{name!r} is not a profile pair ({', '.join(PROFILE_PAIRS)})")
+        contact = replace(contact, profile=name)
     base = PROFILE_PAIRS.get_entry(contact.profile)
     changes = {k: v for k, v in (("wheel", contact.wheel_file), ("rail", contact.rail_file),
                                  ("inclination", contact.rail_inclination),

@@ -19,7 +19,8 @@ Bundled definitions:
   ending at the 20.456 / 52.053 / 72.0 mm widths; see ``tests/test_contact_geometry.py``).
   The rail is canted by ``inclination`` and placed with its gauge point (``gauge_height``
   below the top) at ``gauge / 2``.
-- :func:`worn_wheel`: a moderately (hollow-) worn S1002 (see its docstring).
+- :func:`worn_wheel`: a hollow-worn S1002, its running band a straight steeper cone
+  (see its docstring).
 - :func:`read_simpack_profile`: SIMPACK ``.prr`` / ``.prw`` files (e.g. the Manchester
   benchmark profiles), for users' own profiles; :func:`read_profile_csv` a plain CSV.
 """
@@ -90,26 +91,48 @@ def s1002_wheel(r0: float = 0.46, flange_back_distance: float = 1.360,
     return Profile("wheel", s_tc + y * 1e-3, r0 + s1002_z_mm(y) * 1e-3, "S1002")
 
 
-def worn_wheel(r0: float = 0.46, flange_back_distance: float = 1.360, cone_increase: float = 0.035,
-               length_mm: float = 5.0, ds: float = 2e-5) -> Profile:
-    """A moderately worn S1002: material removed from the tread so that its cone steepens
-    by ``cone_increase`` around the tape circle,
-    ``w(y) = cone_increase L (tanh(y/L) - tanh(-26/L))`` for ``y >= -26 mm`` (``w >= 0``
-    and growing towards the field side), the flange (``y < -26 mm``) untouched.
+WORN_CONE = 0.1354
+"""Slope of the worn tread's running band (CALIBRATED, ``scripts/calibrate_worn_pair.py``:
+EN 15302 0.150 at 3 mm on case A's track, 60E1 at 1:40, gauge 1440.3 mm)."""
 
-    **Assumption.** Worn profiles of the case-A fleet are not public; this parametric wear
-    is tuned so that the bundled worn pair (with :func:`rail_60e1` at 1:20, gauge 1435 mm,
-    flange back 1360 mm) has an equivalent conicity of 0.15 at 3 mm, the value the
-    vessel-collision study gives for its worn profiles (``tests/test_contact_geometry.py``
-    measures it: 0.156 at 3 mm, 0.13 to 0.15 up to 5 mm). The S1002 tread on a 1:20 rail
-    is nearly conformal, so the conicity of such a pair is sensitive to small profile
-    changes: treat this as a representative, not a measured, worn pair.
+
+def worn_wheel(r0: float = 0.46, flange_back_distance: float = 1.360,
+               cone: float = WORN_CONE, band_end_mm: float = 2.0, edge_mm: float = 1.0,
+               ds: float = 2e-5) -> Profile:
+    """A hollow-worn S1002: its running band worn into a straight cone of slope ``cone``.
+
+    The band starts where S1002's own slope equals ``cone`` (on the flange root's side of
+    the tape circle, tangent: no kink) and runs straight to ``band_end_mm`` (mm from the
+    tape circle, field side positive), where it blends back into S1002's slope over
+    ``edge_mm``; the field side beyond keeps its shape, lowered by the band's depth.
+    Material is only removed (``w' = (cone - sigma) phi >= 0``, ``sigma`` S1002's slope,
+    ``phi`` the band), the flange is untouched. On a convex rail head a straight cone
+    gives a rolling-radius difference proportional to ``y`` while the contact stays in
+    the band, so the conicity is flat over the amplitudes the band holds.
+
+    **Assumption.** Worn profiles of the case-A fleet are not public. The band end
+    (+2 mm) and its edge (1 mm) are ASSUMED; the slope is CALIBRATED so that the worn
+    pair, on case A's track (:func:`rail_60e1` at 1:40, gauge 1440.3 mm, flange back
+    1360 mm, the calibrated new pair's), has EN 15302's 0.150 at 3 mm, the study's worn
+    value (``tests/test_contact_geometry.py`` measures it): the band is then 1.33 mm deep
+    at its end, 0.150 from 1 to 5 mm, and flange contact starts at 8.48 mm against
+    the new pair's 8.90 mm.
     """
+    from scipy.optimize import brentq
+
+    if not 0.0 < cone < 0.3:
+        raise ValueError(f"worn wheel cone = {cone}: must be in (0, 0.3)")
     new = s1002_wheel(r0, flange_back_distance, ds)
     y_mm = (new.s - (0.5 * flange_back_distance + 0.070)) * 1e3
-    L = length_mm
-    w_mm = np.where(y_mm >= -26.0,
-                    cone_increase * L * (np.tanh(y_mm / L) - math.tanh(-26.0 / L)), 0.0)
+
+    def slope(u):                      # S1002's radius falling per mm outwards
+        u = np.asarray(u, float)
+        return -(s1002_z_mm(u + 1e-4) - s1002_z_mm(u - 1e-4)) / 2e-4
+
+    y_start = brentq(lambda u: float(slope([u])[0]) - cone, -25.5, band_end_mm)
+    band = np.where(y_mm >= y_start, 0.5 * (1.0 - np.tanh((y_mm - band_end_mm) / edge_mm)), 0.0)
+    dw = (cone - slope(np.clip(y_mm, -69.99, 59.99))) * band
+    w_mm = np.r_[0.0, np.cumsum(0.5 * (dw[1:] + dw[:-1]) * np.diff(y_mm))]
     return Profile("wheel", new.s, new.value - w_mm * 1e-3, "S1002-worn")
 
 

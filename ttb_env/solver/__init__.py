@@ -4,8 +4,9 @@ coupled train-bridge engine (:class:`Model`, :class:`Excitation`, :class:`State`
 # The numerical version of the coupled solver: bump it with every change that moves a
 # run's numbers (the reference of tests/test_engine_reference.py is then re-recorded),
 # so that stored campaigns and trained surrogates can tell whether they still describe
-# this solver (surrogates record it; tests/test_surrogate_bundled.py compares).
-SOLVER_VERSION = "2026.12.1"
+# this solver (surrogates and policies record it and warn when loaded under another:
+# ttb_env.checks.warn_solver_version).
+SOLVER_VERSION = "2026.12.2"
 
 from .engine import Records, simulate, step
 from .excitation import Excitation, Impact, RailTerm

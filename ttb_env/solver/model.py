@@ -30,6 +30,7 @@ from ..contact.geometry import ContactTable
 from ..contact.kernel import (ContactForces, ContactLaw, WheelsetMotion, contact_law,
                               static_approach, wheel_rail_forces)
 from ..track.rail_support import RailSupport, augment
+from ..vehicle.dampers import N_PAR
 from ..vehicle.model import PITCH, Train, longitudinal_loads
 from .bridge_only import SensorSet
 from .newmark import effective_matrix
@@ -255,9 +256,15 @@ def _nonlinear_rows(coaches, nd: int, n_zc: int):
     if len({len(r) for r in rows}) != 1:
         raise ValueError("every vehicle of a train must have its hydraulic dampers where the "
                          "others have theirs (their rows differ in number)")
-    return (np.ascontiguousarray(np.array(rows, float)),
-            np.array(index, np.int64).reshape(len(coaches), -1),
-            np.ascontiguousarray(np.array([c.damper_par for c in coaches], float)))
+    n_c, n_r = len(coaches), len(rows[0])
+    out = np.zeros((n_c, n_r, nd))
+    for c, own in enumerate(rows):
+        if n_r:
+            out[c] = own
+    par = np.zeros((n_c, n_d.pop(), N_PAR))
+    for c, coach in enumerate(coaches):
+        par[c] = coach.damper_par
+    return out, np.array(index, np.int64).reshape(n_c, -1), par
 
 
 def build_model(train: Train, table: ContactTable, structure: StructureOperator,
