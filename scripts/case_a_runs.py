@@ -6,8 +6,10 @@ at the speeds, forces, impact types and profiles the document tabulates.
 Each run's summary is written to ``<out>/<name>.json`` as soon as it finishes (a rerun
 skips the runs already there, so an interrupted matrix loses nothing); at the end the
 Markdown table of docs/case-a.md is printed. ``--elastic`` adds the 150 km/h / 40 MN
-barge run on elastic rails (the flange-impact comparison). ``--pair NAME`` runs the
-``-new`` runs on another profile pair (``new-0.05``: the calibrated one).
+barge run on elastic rails (the flange-impact comparison). The ``-new`` runs take the
+scenario's new pair (``new-0.05``, the study's 0.05, since issue 31), the ``-worn`` runs
+its worn pair on the same track; ``--pair NAME`` runs the ``-new`` runs on another pair
+(``new``: S1002 / 60E1 1:20, case A's default before issue 31).
 """
 from __future__ import annotations
 
@@ -59,14 +61,14 @@ def main() -> None:
     ap.add_argument("--out", default="out/case-a-runs", help="folder of the run summaries")
     ap.add_argument("--coaches", type=int, default=0, help="train length (0: all 8)")
     ap.add_argument("--elastic", action="store_true", help="add the elastic-rail comparison")
-    ap.add_argument("--pair", default="new", help="the pair of the '-new' runs (e.g. "
-                    "new-0.05, the calibrated one)")
+    ap.add_argument("--pair", default="", help="the pair of the '-new' runs, under its name "
+                    "(default: the scenario's new pair, new-0.05; 'new': the 1:20 pair)")
     ap.add_argument("--only", nargs="*", help="run only these names")
     args = ap.parse_args()
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     runs = dict(RUNS, **(ELASTIC if args.elastic else {}))
-    if args.pair != "new":        # the '-new' runs on another pair, under its name
+    if args.pair:                 # the '-new' runs on another pair, under its name
         runs = {k.replace("-new", f"-{args.pair}"): [*v, f"contact.profile='{args.pair}'"]
                 for k, v in runs.items() if "-new" in k}
     if args.only:

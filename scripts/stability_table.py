@@ -68,9 +68,12 @@ def main(argv=None) -> int:
                                limit_cycle_hz=(above[0].frequency_hz if above else None))
                     if above and not above[0].derailed:
                         # the cycle's own existence: ramp down from it (2 km/h steps)
-                        rd = ramp_down(coach, pair, above[0].speed_m_s, 2 / 3.6, hold_s=6.0)
+                        rd = ramp_down(coach, pair, above[0].speed_m_s + 10 / 3.6, 2 / 3.6,
+                                       hold_s=6.0)
                         v_rd = rd["critical_speed_m_s"]
                         row["ramp_down_kmh"] = v_rd * 3.6 if v_rd else None
+                        if rd.get("message"):
+                            row["ramp_down_note"] = rd["message"]
                 crit = [row["linear_kmh"]] + [row[k] for k in ("nonlinear_kmh", "ramp_down_kmh")
                                               if row.get(k) is not None]
                 crit = [c if np.isfinite(c) else np.inf for c in crit]

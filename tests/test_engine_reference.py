@@ -1,33 +1,28 @@
-"""The compiled engine reproduces the case-A indices recorded before it existed.
+"""The compiled engine reproduces the recorded case-A indices.
 
 ``tests/data/case_a_reference.json`` holds the indices of the bundled case A (8 coaches,
-150 km/h, 40 MN, barge and bulb, new and worn profiles, no random irregularity)
-computed by the solver of the commit it names (the Python coupled step, before the
-engine), written by ``scripts/record_case_a_reference.py --extra
-"track.irregularity='none'"``.
+150 km/h, 40 MN, barge and bulb, its new and worn pairs, no random irregularity)
+computed by the solver of the commit it names, written by
+``scripts/record_case_a_reference.py --extra "track.irregularity='none'"
+"solver.deck_longitudinal_loads=false" --sensitivity 5e-5 2e-4``. Until issue 31 the
+record was the Python coupled step's, before the engine; issue 31 (yaw dampers as
+components, case A on one track: SOLVER_VERSION 2026.12.2) re-recorded it with the
+engine, so it now guards against results that move without a version bump.
 
-Both solvers stop a step's iteration once the wheel-rail forces change by less than
-``tol * Q0``, so two correct solvers that iterate along different paths (the engine
-re-linearises per coach and keeps the tangents from step to step) differ by up to that
-much per step. Where a run's maxima are flange impacts on rigid rails (1-2 ms, not
-resolved at dt = 1 ms) such differences are amplified: with the published random
-irregularity the old solver itself moved its processed Y/Q from 0.708 to 0.555 (bulb,
-worn) when only the tolerance went from 1e-4 to 1e-7, hence no irregularity here. Even
-so the worn pair under the impacts lifts wheels and meets its flanges: the record's
-``sensitivity`` block reruns the old solver at other tolerances (5e-5 for both worn
-runs; 2e-4 and 2.5e-5 too for the bulb), and under the bulb its Y/Q spans 0.427-0.473,
-its axle force 55.4-56.6 kN and its car-body lateral peak 5.69-5.86 m/s^2.
+A step's iteration stops once the wheel-rail forces change by less than ``tol * Q0``,
+so two iteration paths differ by up to that much per step; where a run's maxima are
+flange impacts on rigid rails (1-2 ms, not resolved at dt = 1 ms) such differences are
+amplified (with the random irregularity the Python solver moved its processed Y/Q from
+0.708 to 0.555, bulb on the former worn pair, when only the tolerance went from 1e-4 to
+1e-7), hence no irregularity here. The record's ``sensitivity`` block reruns every run at
+5e-5 and 2e-4: an index that moves by more than 0.5 % between them is decided by flange
+contact, a sample of a random variable that no single run pins down, and is not
+compared (since issue 31 none does).
 
-The engine also added physics the record does not have: the deck now carries the
-longitudinal wheel-rail forces; the comparison switches that off
-(``solver.deck_longitudinal_loads = false``), and ``test_..._with_deck_longitudinal_loads``
-shows what it changes where the response is reproducible.
-
-So: an index the old solver reproduces within 0.5 % across its tolerances (or one with
-no such record: the new pair lifts no wheel) must agree within 0.5 %. One it does not
-reproduce is a sample of a random variable that no single run pins down (the engine's
-values land inside or near the old spread: bulb/worn car-body lateral 6.04 against
-5.69-5.86 m/s^2), and is not compared. Every step must converge.
+The record is made without the deck's longitudinal wheel-rail forces (the physics of
+the first record); ``test_..._with_deck_longitudinal_loads`` shows what they change.
+So: every index reproducible across the tolerances must agree within 0.5 %, and every
+step must converge.
 """
 import json
 from pathlib import Path
@@ -54,14 +49,15 @@ def _reproducible(name: str, key: str) -> bool:
     return hi / lo - 1 <= REL
 
 
-def test_only_flange_decided_maxima_of_the_worn_runs_are_left_out():
-    # what the comparison leaves out, from the record itself: nothing of the new pair;
-    # of the worn pair the car-body lateral peaks (barge and bulb) and, under the bulb,
-    # Y/Q and H; dQ/Q0 and the car-body vertical peak always stay in
+def test_only_flange_decided_maxima_are_left_out():
+    # what the comparison leaves out, from the record itself: before issue 31 the worn
+    # pair's car-body lateral peaks and, under the bulb, Y/Q and H, decided by flange
+    # impacts of hunting coaches; with the coaches' yaw dampers no wheel reaches its
+    # flange in these runs (raw Y/Q at most 0.355) and every index reproduces across the
+    # tolerances within 0.5 %: nothing is left out
     out = {(n, k) for n in REF["runs"] for k in INDICES if not _reproducible(n, k)}
-    assert out == {("barge-worn", "max_carbody_acc_lateral"), ("bulb-worn", "max_carbody_acc_lateral"),
-                   ("bulb-worn", "max_derailment_coefficient"),
-                   ("bulb-worn", "max_lateral_axle_force_N")}
+    assert out == set()
+    assert max(r["indices"]["raw_max_derailment_coefficient"] for r in REF["runs"].values()) < 0.5
 
 
 @pytest.mark.parametrize("name", sorted(REF["runs"]))

@@ -526,7 +526,7 @@ def build_parser() -> argparse.ArgumentParser:
     c = sub.add_parser("contact", help="contact geometry and equivalent conicity of a profile pair",
                        description="Contact geometry of a wheel-rail profile pair (rigid, "
                                    "2D) and its equivalent conicity (EN 15302).")
-    c.add_argument("profile", help=f"named pair: {', '.join(PROFILE_PAIRS.names())} (the base "
+    c.add_argument("profile", help=f"named pair: {', '.join(PROFILE_PAIRS)} (the base "
                                    "for --wheel/--rail)")
     c.add_argument("--wheel", metavar="FILE", type=input_file, help="wheel profile file (.prw or CSV)")
     c.add_argument("--rail", metavar="FILE", type=input_file, help="rail profile file (.prr or CSV)")
@@ -554,7 +554,7 @@ def build_parser() -> argparse.ArgumentParser:
                    "tangent track: eigenvalues against speed, the linear critical speed and "
                    "the mode that goes unstable (docs/stability.md)")
     v.add_argument("--profile", default="new", help="profile pair for --stability: "
-                   f"{', '.join(PROFILE_PAIRS.names())} (default new)")
+                   f"{', '.join(PROFILE_PAIRS)} (default new)")
     v.add_argument("--speeds", type=_speed_grid_kmh, default="20:500:49",
                    metavar="A:B:N", help="speed grid for --stability, km/h (default 20:500:49)")
     v.add_argument("--amplitude-mm", type=float, default=3.0, help="amplitude of the "

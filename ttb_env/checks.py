@@ -67,14 +67,15 @@ def choice(name: str, value, choices: Iterable, *, error: type[Exception] = Valu
 
 def warn_solver_version(what: str, recorded: str | None, rebuild: str) -> bool:
     """Warn (``UserWarning``) that ``what`` was built by another solver version than the
-    installed one, naming both and how to ``rebuild`` it; True if it was."""
+    installed one, naming both and how to ``rebuild`` it; True if it was (one that
+    records no version, made outside a campaign, has nothing to compare)."""
     import warnings
 
     from .solver import SOLVER_VERSION
 
-    if recorded == SOLVER_VERSION:
+    if recorded is None or recorded == SOLVER_VERSION:
         return False
-    warnings.warn(f"{what} was built with solver {recorded or 'unknown'}, the installed solver "
+    warnings.warn(f"{what} was built with solver {recorded}, the installed solver "
                   f"is {SOLVER_VERSION}: its results describe that solver; rebuild it with "
                   f"{rebuild}", UserWarning, stacklevel=3)
     return True

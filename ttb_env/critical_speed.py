@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .solver import Excitation, build_model, initial_state, simulate
+from .solver import DivergenceError, Excitation, build_model, initial_state, simulate
 from .vehicle import COACHES, build_coach, train_of
 
 Y0_M = 3e-3
@@ -111,7 +111,12 @@ def _run(model, V: float, y0: float, duration: float, state=None):
     else:
         st.arrays.scal[2] = V
     n = int(round(duration / model.dt))
-    res = simulate(model, Excitation(), st, n, record_every=5)
+    try:
+        res = simulate(model, Excitation(), st, n, record_every=5)
+    except DivergenceError:
+        # a wheelset left its table before the first recorded row of this hold (a
+        # ramp-down's continued state): a derailment, unstable
+        return PerturbedRun(float(V), True, np.nan, np.nan, 0.0, True), st
     return _classify(res.time_s - res.time_s[0], res.wheelset_lateral[:, 0], V,
                      res.derailment is not None), st
 
@@ -202,9 +207,11 @@ def ramp_down(coach: str, profile: str, start_m_s: float, step_m_s: float, *,
         progress(r)
     out = {"coach": coach, "profile": profile, "critical_speed_m_s": None,
            "bracket_m_s": None}
-    if not r.unstable:
+    if not r.unstable or r.derailed:
         out["runs"] = runs
-        out["message"] = f"no limit cycle at {start_m_s * 3.6:.1f} km/h to start from"
+        out["message"] = (f"the run at {start_m_s * 3.6:.1f} km/h derails: no limit cycle to "
+                          "start from" if r.derailed else
+                          f"no limit cycle at {start_m_s * 3.6:.1f} km/h to start from")
         return out
     V = start_m_s
     while V - step_m_s >= min_m_s:
@@ -213,6 +220,9 @@ def ramp_down(coach: str, profile: str, start_m_s: float, step_m_s: float, *,
         runs.append(r)
         if progress:
             progress(r)
+        if r.derailed:            # the cycle grew into flange climbing: nothing to continue
+            out["message"] = f"derailed at {V * 3.6:.1f} km/h during the ramp"
+            break
         if not r.unstable:
             out.update(critical_speed_m_s=V + 0.5 * step_m_s, bracket_m_s=[V, V + step_m_s])
             break

@@ -203,11 +203,6 @@ def check_pair(pair: ProfilePair, prefix: str = "contact") -> None:
 PROFILE_PAIRS.register("new", ProfilePair(
     "S1002", "60E1", "1:20", note="case A new: S1002 / 60E1 at 1:20, nominal gauge and "
     "back-to-back (tan(gamma_e) 0.0094 at 3 mm; the study's ~0.05 is out of reach, above)"))
-PROFILE_PAIRS.register("worn", ProfilePair(
-    "S1002-worn", "60E1", "1:40", 1440.3, 1360.0,
-    note="case A worn: the hollow-worn S1002 (band slope CALIBRATED to 0.150 at 3 mm) on "
-         "case A's track, the new-0.05 pair's (60E1 1:40, gauge 1440.3 mm): a track does "
-         "not change when the wheels wear"))
 PROFILE_PAIRS.register("mbench", ProfilePair(
     "S1002", "60E1", "1:40", note="Manchester benchmark: S1002 / 60E1 at 1:40 (0.18)"))
 # CALIBRATED (scripts/calibrate_new_pair.py): the case-A study gives ~0.05 for its new pair
@@ -217,10 +212,17 @@ PROFILE_PAIRS.register("mbench", ProfilePair(
 # their difference matters). The gauge is the one value fitted, to that one target. It
 # sits on a steep flank, 0.055 / 0.044 at -+0.1 mm: the pair reproduces the study's
 # number, not a robust track state.
+_CASE_A_TRACK = dict(rail="60E1", inclination="1:40", gauge_mm=1440.3, back_to_back_mm=1360.0)
 PROFILE_PAIRS.register("new-0.05", ProfilePair(
-    "S1002", "60E1", "1:40", 1440.3, 1360.0,
+    "S1002", **_CASE_A_TRACK,
     note="CALIBRATED: S1002 / 60E1 at 1:40 with the gauge (1440.3 mm, EN 13848-5 range) "
          "fitted to the case-A study's new-pair conicity 0.05 at 3 mm (0.051)"))
+# case A's worn pair on the same track: a track keeps its rail, inclination and gauge when
+# the wheels wear (issue 31; the worn wheel's band slope CALIBRATED, calibrate_worn_pair.py)
+PROFILE_PAIRS.register("worn", ProfilePair(
+    "S1002-worn", **_CASE_A_TRACK,
+    note="case A worn: the hollow-worn S1002 (band slope CALIBRATED to 0.150 at 3 mm) on "
+         "case A's track, the new-0.05 pair's (60E1 1:40, gauge 1440.3 mm)"))
 
 # the Chinese network's new-wheel pairs (../shared/reference/chinese-network.md): LMA
 # (CRH2 / CRH380A / CR400AF) and S1002CN (CRH3C / CRH380B) on 60N at 1:40, gauge 1435 mm
