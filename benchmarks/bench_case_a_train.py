@@ -1,6 +1,6 @@
 """Case A with its train, side by side in one process: the engine's speed.
 
-    python benchmarks/bench_case_a_train.py [--quick] [--json]
+    python benchmarks/bench_case_a_train.py [--quick] [--json] [--set KEY=VALUE ...]
 
 Rows (defaults of the bundled scenario: 150 km/h, 40 MN barge, dt = 1 ms, BLAS on one
 thread):
@@ -189,6 +189,9 @@ def main() -> None:
     ap.add_argument("--quick", action="store_true", help="skip the refined model and startup")
     ap.add_argument("--no-startup", action="store_true", help="skip the startup timing")
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="a scenario override added to every row (e.g. contact.profile='new' "
+                    "to compare with a commit whose default pair it was)")
     args = ap.parse_args()
     rows: dict = {}
     extra: dict = {}
@@ -198,7 +201,7 @@ def main() -> None:
         for name, ov in RUNS.items():
             if args.quick and name.startswith("refined"):
                 continue
-            s = load("sea-bridge-ship-impact", BASE + ov)
+            s = load("sea-bridge-ship-impact", BASE + ov + args.set)
             t0 = time.perf_counter()
             cb, model, ex, st, n = compile_train(s)
             build = time.perf_counter() - t0

@@ -256,9 +256,13 @@ def _vehicle_stability(args, names) -> int:
     from ttb_env.vehicle import COACHES, build_coach
     from ttb_env.vehicle.stability import LinearStability, plot_root_locus
 
+    if args.profile == "train":
+        # the pair of the line the train runs on (of the first train with this coach)
+        trains = [t for t in TRAINS if t == args.consist or args.consist in TRAINS[t].coaches]
+        args.profile = TRAINS[trains[0]].profile if trains else "new"
     if args.profile not in PROFILE_PAIRS:
         raise OptionError(f"--profile {args.profile!r}: must be one of "
-                          f"{', '.join(PROFILE_PAIRS)}")
+                          f"{', '.join(PROFILE_PAIRS)} or train")
     if args.nonlinear and not 0 < args.y0_mm <= 12:
         raise OptionError(f"--y0-mm = {args.y0_mm:g}: must be in (0, 12] mm")
     amp = args.amplitude_mm * 1e-3
@@ -553,8 +557,9 @@ def build_parser() -> argparse.ArgumentParser:
     v.add_argument("--stability", action="store_true", help="linear running stability on "
                    "tangent track: eigenvalues against speed, the linear critical speed and "
                    "the mode that goes unstable (docs/stability.md)")
-    v.add_argument("--profile", default="new", help="profile pair for --stability: "
-                   f"{', '.join(PROFILE_PAIRS)} (default new)")
+    v.add_argument("--profile", default="train", help="profile pair for --stability: "
+                   f"{', '.join(PROFILE_PAIRS)}, or train (the default): the pair of the "
+                   "train's line (crh2: lma-60n, crh3: s1002cn-60n, case A: new-0.05)")
     v.add_argument("--speeds", type=_speed_grid_kmh, default="20:500:49",
                    metavar="A:B:N", help="speed grid for --stability, km/h (default 20:500:49)")
     v.add_argument("--amplitude-mm", type=float, default=3.0, help="amplitude of the "

@@ -545,7 +545,7 @@ class ContactSpec:
     profile: str = spec("train", choices=PROFILE_PAIRS,
                         doc="wheel-rail profile pair (its parts: the five keys below); "
                             "'train': the pair of the train's line (crh2: lma-60n, crh3: "
-                            "s1002cn-60n, metro cars: lma-60n, case A: new)")
+                            "s1002cn-60n, metro cars: lma-60n, case A: new-0.05)")
     wheel_file: str = spec("", doc="a wheel profile file (SIMPACK .prw or the CSV 'ttb contact' "
                                    "reads) instead of the pair's wheel; empty: the pair's")
     rail_file: str = spec("", doc="a rail profile file (.prr, canted already, or CSV) instead "

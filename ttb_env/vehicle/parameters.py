@@ -358,7 +358,7 @@ class TrainEntry:
     traction: str
     source: str
     rotating_mass_factor: float = 0.04
-    profile: str = "new"
+    profile: str = "new-0.05"
 
     def __post_init__(self):
         unknown = [c for c in self.coaches if c not in COACHES]
@@ -378,13 +378,13 @@ class TrainEntry:
 # case-B trains run their own wheels on 60N (chinese-network.md); the metro cars of cases
 # C-E the network's geometry (60 kg rail at 1:40, 1353 mm back-to-back) with the closest
 # sourced wheel, LMA, a derivative of the metro's LM, whose coordinates are not public
-# (ASSUMED); case A the scenario's own pair ("new" by default).
+# (ASSUMED); case A its study's new pair, new-0.05 (its worn pair is the scenario's choice).
 TRAINS.register("case-a-double-deck", TrainEntry(
     ("case-a-motor", "case-a-trailer", "case-a-trailer", "case-a-motor",
      "case-a-motor", "case-a-trailer", "case-a-trailer", "case-a-motor"),
     12.0, "case-a-motor", "emu",
     "motored share of the 4 case-a-motor coaches; frontal area 12 m^2 for the double deck "
-    "(ASSUMED)"))
+    "(ASSUMED)", profile="new-0.05"))
 TRAINS.register("case-a-double-deck-table-a1", TrainEntry(
     tuple(c + "-table-a1" for c in TRAINS["case-a-double-deck"].coaches), 12.0,
     "case-a-motor-table-a1", "emu",
