@@ -44,7 +44,8 @@ fig, ax = plt.subplots(figsize=(7, 4.5))
 w = np.linspace(0.0, 0.3, 301)
 for name in ("case-a-motor", "crh2-motor", "high-speed-mpe2019"):
     for d in COACHES[name].dampers:
-        label = f"{name}: {'yaw' if d.axis == 'x' else 'lateral'} ({d.series_stiffness_N_m / 1e6:g} MN/m in series)"
+        kind = "yaw" if d.axis == "x" else "lateral"
+        label = f"{name}: {kind} ({d.series_stiffness_N_m / 1e6:g} MN/m in series)"
         ax.plot(w, d.force(w) / 1e3, label=label)
 ax.set_xlabel("dashpot velocity [m/s]")
 ax.set_ylabel("force per damper [kN]")

@@ -69,7 +69,8 @@ def main() -> None:
         for name in out["runs"]:
             for tol in args.sensitivity:
                 ov = RUNS[name] + [f"solver.coupling_tol={tol!r}"]
-                t = run_train(load("sea-bridge-ship-impact", COMMON + args.extra + ov)).summary["train"]
+                s = load("sea-bridge-ship-impact", COMMON + args.extra + ov)
+                t = run_train(s).summary["train"]
                 out["sensitivity"]["runs"].setdefault(name, []).append(
                     {"coupling_tol": tol, "indices": indices(t)})
                 print(name, tol, json.dumps(indices(t)), flush=True)

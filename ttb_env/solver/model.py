@@ -196,9 +196,10 @@ def _condensation(M, C, K, long_load, rows, contact_dofs, ws_coach, gamma: float
     act on (static condensation of the effective stiffness, exact).
 
     Per coach, ``z = Ut q``: the contact dofs of its wheelsets (and rails), then its
-    ``rows`` (n_c, n_r, nd: bumpstops, dampers). With ``K_eff q1 = U f(z) + rhs`` (``U = Ut^T``, ``rhs`` the Newmark
-    history and the train acceleration's load) the step is ``z = a + S f(z)`` with
-    ``b = K_eff^-1 rhs``, ``a = Ut b`` and ``S = Ut K_eff^-1 U``; once ``z`` is found,
+    ``rows`` (n_c, n_r, nd: bumpstops, dampers). With ``K_eff q1 = U f(z) + rhs``
+    (``U = Ut^T``, ``rhs`` the Newmark history and the train acceleration's load) the
+    step is ``z = a + S f(z)`` with ``b = K_eff^-1 rhs``, ``a = Ut b`` and
+    ``S = Ut K_eff^-1 U``; once ``z`` is found,
     ``q1 = b + E (z - a)`` with ``E = K_eff^-1 U S^-1``. Returns, per step level and
     coach, ``Ut`` (n_c, m, nd), ``S`` (n_lev, n_c, m, m), ``E`` (n_lev, n_c, nd, m) and
     ``K_eff^-1`` times ``M``, ``C`` and the longitudinal load (``KiM``, ``KiC``, ``KiL``).

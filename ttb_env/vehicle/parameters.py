@@ -321,7 +321,8 @@ METRO_A = CoachParams(
              "published, low for the body)", "bumpstop_gap", "bumpstop_travel", "bumpstop_k"))
 
 # the bundled coaches, one entry each (ttb_env.registry.COACHES)
-for _p in (CASE_A_MOTOR, CASE_A_TRAILER, CASE_A_MOTOR_TABLE_A1, CASE_A_TRAILER_TABLE_A1, MANCHESTER, METRO_B, HIGH_SPEED, CRH2_MOTOR,
+for _p in (CASE_A_MOTOR, CASE_A_TRAILER, CASE_A_MOTOR_TABLE_A1, CASE_A_TRAILER_TABLE_A1,
+           MANCHESTER, METRO_B, HIGH_SPEED, CRH2_MOTOR,
            CRH2_TRAILER, CRH3_MOTOR, CRH3_TRAILER, METRO_A):
     COACHES.register(_p.name, _p)
 
