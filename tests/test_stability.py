@@ -16,7 +16,7 @@ from ttb_env.vehicle.stability import LinearStability, linearise_contact
 M_W, I_W, I_SPIN = 1500.0, 700.0, 100.0          # wheelset mass, yaw and spin inertia
 R0, E0, LAM = 0.45, 0.75, 0.15                   # rolling radius, half contact base, cone
 Q0 = 60e3                                        # static wheel load, N
-PAIRS_USED = ("new", "new-0.05", "worn", "mbench")   # every pair a scenario or check runs
+PAIRS_USED = ("new", "new-0.05", "worn", "mbench", "lma-60n", "s1002cn-60n")   # every bundled pair
 
 
 def _ideal_cone_table(lam=LAM, y_max=0.01, dy=2e-5) -> ContactTable:
