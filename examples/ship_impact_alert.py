@@ -6,7 +6,7 @@
    baselines and the bundled PPO-Lagrangian policy on the exposed configuration of
    docs/envs.md, 200 seeded episodes each.
 2. On the full physics: one episode of the bundled policy with an impact, step by step
-   (the fast-forward, then the coupled run from 21.5 s before the bridge).
+   (the fast-forward, then the coupled run from 15.0 s before the bridge).
 """
 import gymnasium as gym
 

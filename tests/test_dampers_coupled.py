@@ -80,3 +80,26 @@ def test_dashpot_dampers_act_as_the_rotational_dashpot_they_replace(bridge):
     _, y_rot = _run(bridge, p.with_(dampers=(), yaw_damping=c_rot), table, V, 1e-3, 1.5)
     scale = np.abs(y_rot).max()
     assert np.abs(y_damp - y_rot).max() < 1e-3 * scale
+
+
+def test_stiff_dashpot_dampers_converge_on_their_tangent(bridge):
+    # CRH2's yaw and lateral damper laws as pure dashpots (2452.5 kN s/m up to the
+    # blow-off): on the contact tangent alone the iteration on their rows is a fixed
+    # point of spectral radius ~1.7 at dt = 1 ms, rescued only by damped updates and
+    # re-linearisations (measured: 2.69 iterations a step, up to 29, 371
+    # re-linearisations in 2 s); with the dampers' tangent at rest 1.08, up to 4, and 2
+    from ttb_env.solver import Excitation, build_model, initial_state, simulate
+
+    p = COACHES["crh2-motor"]
+    p = p.with_(dampers=tuple(dataclasses.replace(d, series_stiffness_N_m=math.inf)
+                              for d in p.dampers))
+    rails = np.array([[0.0, 0.7175, 0.0], [0.0, -0.7175, 0.0]])
+    model = build_model(train_of([build_coach(p)]), textbook_table(0.15, 8.0),
+                        bridge.structure, bridge.sensors, 1e-3, rail_offsets=rails)
+    V = 60.0
+    st = initial_state(model, V, -(V * 4.0 + 100.0))
+    st.q[model.veh.ws_coach, model.veh.ws_dofs[:, 0]] = 1e-3
+    res = simulate(model, Excitation(), st, 2000)
+    assert res.derailment is None and res.unconverged_steps == 0
+    d = st.diagnostics
+    assert d.mean_iterations < 1.5 and d.tangent_updates < 20 and d.halved_steps == 0

@@ -298,7 +298,7 @@ def test_fast_forward_keeps_the_on_bridge_maxima():
               f"{np.median(rel[:, 1]):.4f}, max {rel.max():.4f}; KS p "
               f"{ks_2samp(a[:, 0], b[:, 0]).pvalue:.3f} / {ks_2samp(a[:, 1], b[:, 1]).pvalue:.3f}"
               f"; means {a.mean(0).round(3)} vs {b.mean(0).round(3)}")
-        # The handover is >= 21 s before the bridge: a 10 % residual of a car-body
+        # The handover is >= 15 s before the bridge: a 10 % residual of a car-body
         # transient moves a wheel-force maximum by a few percent at most, so the
         # fast-forward must neither shift the maxima (paired t-test) nor change their
         # distribution (KS), neither rejecting at 5 %. The paired differences

@@ -259,7 +259,7 @@ def _vehicle_stability(args, names) -> int:
     if args.profile == "train":
         # the pair of the line the train runs on (of the first train with this coach)
         trains = [t for t in TRAINS if t == args.consist or args.consist in TRAINS[t].coaches]
-        args.profile = TRAINS[trains[0]].profile if trains else "new"
+        args.profile = TRAINS[trains[0]].profile if trains else "new-0.05"
     if args.profile not in PROFILE_PAIRS:
         raise OptionError(f"--profile {args.profile!r}: must be one of "
                           f"{', '.join(PROFILE_PAIRS)} or train")

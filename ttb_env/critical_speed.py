@@ -30,7 +30,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .solver import DivergenceError, Excitation, build_model, initial_state, simulate
+from .solver import Excitation, WheelsetOffTable, build_model, initial_state, simulate
 from .vehicle import COACHES, build_coach, train_of
 
 Y0_M = 3e-3
@@ -113,9 +113,10 @@ def _run(model, V: float, y0: float, duration: float, state=None):
     n = int(round(duration / model.dt))
     try:
         res = simulate(model, Excitation(), st, n, record_every=5)
-    except DivergenceError:
+    except WheelsetOffTable:
         # a wheelset left its table before the first recorded row of this hold (a
-        # ramp-down's continued state): a derailment, unstable
+        # ramp-down's continued state): a derailment, unstable; a numerical divergence
+        # is not caught
         return PerturbedRun(float(V), True, np.nan, np.nan, 0.0, True), st
     return _classify(res.time_s - res.time_s[0], res.wheelset_lateral[:, 0], V,
                      res.derailment is not None), st

@@ -181,8 +181,9 @@ from ttb_env.solver import Impact
 SETTLE_S = 15.0
 #: every mode of case A's bridge decays at least as exp(-alpha t / 2) (Rayleigh
 #: damping, alpha = 0.1 1/s): to 5 % in 60 s, 2500 m at line speed; an impact with the
-#: head farther than 2500 m + 21 s at line speed before the bridge has rung down when
-#: the train arrives
+#: head farther than 2500 m + SETTLE_S at line speed (3125 m with 15.0 s; the 3400 m
+#: were set with the 21.5 s of before issue 31 and kept as a margin) before the bridge
+#: has rung down when the train arrives
 REACH_M = 3400.0
 #: the alert's and the timing's entries at the end of the observation
 N_ALERT_OBS = 9

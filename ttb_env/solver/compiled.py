@@ -34,7 +34,7 @@ import numpy as np
 from numba import njit
 
 from ..contact.kernel import ContactForces, WheelsetMotion, wheel_rail_forces
-from ..vehicle.dampers import maxwell_step
+from ..vehicle.dampers import maxwell_step, tangent_at_rest
 from ..vehicle.model import bumpstop
 from .newmark import history_vectors, newmark_rates
 
@@ -221,8 +221,10 @@ def tangent_inverse(veh, level, coaches, q, v, d_rail, v_rail, psi, V1, out):
     ``coaches[c]``: ``S`` the coach's compliance on its condensed coordinates
     (suspension, inertia and rail support at the step of ``level``), ``J`` the contact
     linearised about ``q, v`` over the given rails (one central difference of the
-    kernel per contact dof, along the Newmark direction ``(dq, c1 dq)``). The kernel is
-    called on those coaches' wheelsets only."""
+    kernel per contact dof, along the Newmark direction ``(dq, c1 dq)``) and the
+    hydraulic dampers' rows at rest (:func:`~ttb_env.vehicle.dampers.tangent_at_rest`:
+    a stiff dashpot would not converge without it). The kernel is called on those
+    coaches' wheelsets only."""
     n_ws = veh.ws_coach.size
     m = veh.contact_dofs.shape[1]
     sel = np.zeros(n_ws, np.int64)
@@ -316,6 +318,12 @@ def tangent_inverse(veh, level, coaches, q, v, d_rail, v_rail, psi, V1, out):
                     for k in range(m):
                         acc += S[r, o + k] * J[i, k, j]
                     A[r, o + j] -= acc
+        # the hydraulic dampers' rows: their force -F(z) has the tangent -k at rest
+        for d in range(veh.damp_row.shape[1]):
+            k = veh.damp_row[c, d]
+            kd = tangent_at_rest(veh.damp_par[c, d], veh.dts[level])
+            for r in range(mz):
+                A[r, k] += S[r, k] * kd
         out[c] = np.linalg.inv(A)
 
 

@@ -206,6 +206,7 @@ def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *
                 # a result, not a failure: keep what was computed up to the derailment
                 derailment = {"time_s": exc.time_s, "wheelset": exc.wheelset,
                               "head_x_m": state.head_x_m, "message": str(exc)}
+                off_table = exc
                 break
             done += m
     except KeyboardInterrupt:
@@ -215,7 +216,9 @@ def simulate(model: Model, excitation: Excitation, state: State, n_steps: int, *
     if rows == 0:
         if interrupted:
             raise Interrupted(None) from None
-        raise DivergenceError(derailment["message"] if derailment else "no step was computed")
+        if derailment:
+            raise off_table                  # derailed before the first recorded row
+        raise DivergenceError("no step was computed")
     r = Records(*(a[:rows] for a in rec.args()))
     d = state.diagnostics
     ns = len(model.sensors.names)

@@ -238,9 +238,11 @@ def _nonlinear_rows(coaches, nd: int, n_zc: int):
     equal to a bumpstop's or an earlier damper's, which share that row), the z
     coordinate of each damper group and its packed law."""
     n_d = {c.damper_rows.shape[0] for c in coaches}
-    if len(n_d) != 1 or len({c.bump_rows.shape[0] for c in coaches}) != 1:
+    n_b = {c.bump_rows.shape[0] for c in coaches}
+    if len(n_d) != 1 or len(n_b) != 1:
         raise ValueError("every vehicle of a train must have the same number of bumpstops and "
-                         f"of hydraulic damper groups (got {sorted(n_d)} damper groups)")
+                         f"of hydraulic damper groups (got {sorted(n_b)} bumpstops, "
+                         f"{sorted(n_d)} damper groups)")
     rows, index = [], []
     for c in coaches:
         own = [np.pad(r, (0, nd - c.n_dof)) for r in c.bump_rows]
@@ -252,6 +254,12 @@ def _nonlinear_rows(coaches, nd: int, n_zc: int):
                 own.append(r)
                 same = [len(own) - 1]
             idx.append(n_zc + same[0])
+        if own and np.linalg.matrix_rank(np.array(own)) < len(own):
+            # e.g. two yaw-damper kinds at one height on other arms: their rows combine
+            # to each other's, the condensed step's S would be singular
+            raise ValueError(f"vehicle {c.name!r}: its bumpstop and damper rows are not "
+                             "independent (dampers of one axis at one height on one bogie: "
+                             "give them as one kind, or at their own heights)")
         rows.append(own)
         index.append(idx)
     if len({len(r) for r in rows}) != 1:

@@ -14,14 +14,22 @@ piecewise linear through ``(0, 0)`` and the knots ``(v_k, F_k)``, continuing wit
 first knot it is the low-velocity slope ``c_0 = F_0 / v_0``, the value the linear
 stability analysis takes. An infinite ``k_s`` is the pure dashpot ``F = f(Delta')``.
 
-The coupled step integrates the internal state with the trapezoidal rule, implicit and
-consistent with the average-acceleration Newmark (:func:`maxwell_step`): over a step
-``dt`` with the dashpot velocity ``w`` (``u_d' = w``),
+The coupled step integrates the internal state with the trapezoidal rule, implicit
+(:func:`maxwell_step`): over a step ``dt`` with the dashpot velocity ``w`` (``u_d' = w``),
 
     u_d1 = u_d0 + dt (w0 + w1) / 2,       f(w1) + (k_s dt / 2) w1 = k_s (Delta1 - u_d0 - dt w0 / 2),
 
 whose left side increases strictly with ``w1``, so the step has one solution even where
 ``f`` is flat (blow-off at a constant force); it is found exactly, segment by segment.
+With a series spring the step has one mode, the element's relaxation, ``F1 / F0 =
+(1 - a) / (1 + a)`` at a held elongation with ``a = k_s dt / (2 c)`` on the law's
+segment: no alternating mode while ``a < 1`` (0.002-0.35 on the bundled dampers'
+segments at 1 ms, the largest on CRH2's lateral dampers' second slope; on a flat segment
+the force is held). A pure dashpot (infinite ``k_s``, ``a`` infinite) takes the
+trapezoidal velocity, whose alternating mode a step change of the elongation leaves
+undamped (the vehicles' Newmark, gamma 0.6, damps it): give a damper its series
+stiffness, as every bundled one has, or a rotational dashpot as ``yaw_damping``. The
+coupling iteration's tangent takes each damper at rest (:func:`tangent_at_rest`).
 """
 from __future__ import annotations
 
@@ -162,6 +170,17 @@ def _solve_velocity(p, a, R):
         v_prev, g_prev, f_prev = vk, gk, fk
     w = v_prev + (r - g_prev) / (p[2] + a)
     return (w if R >= 0.0 else -w), p[2]
+
+
+@njit(cache=True)
+def tangent_at_rest(p, dt):
+    """``dF1/ddelta1`` of :func:`maxwell_step` at rest (N/m): ``k_s c_0 / (c_0 + k_s dt/2)``,
+    ``2 c_0 / dt`` for a dashpot; the coupling iteration's tangent of the damper's row."""
+    c0 = p[3 + MAX_KNOTS] / p[3]
+    ks = p[0]
+    if math.isinf(ks):
+        return 2.0 * c0 / dt
+    return ks * c0 / (c0 + 0.5 * ks * dt)
 
 
 @njit(cache=True)

@@ -75,8 +75,8 @@ class ContactLinearisation:
     info : dict
         What the matrices embody: ``conicity`` (EN 15302 at ``y_hat``, the slope of
         ``(r_L - r_R)/2`` the analysis runs on), ``effective_conicity`` (read back from
-        the matrices, ``K[yaw, y] r0 b / (C[yaw, yaw] V)``, equal to it), ``harmonic
-        conicity`` (first harmonic of the table's ``(r_L - r_R)/2``, for comparison),
+        the matrices, ``K[yaw, y] r0 b / (C[yaw, yaw] V)``, equal to it),
+        ``harmonic_conicity`` (first harmonic of the table's ``(r_L - r_R)/2``, for comparison),
         ``roll_coefficient`` (first harmonic of ``d phi0/dy``),
         ``contact_angle_slope`` (first harmonic of the left contact angle per unit
         ``y``), ``gravitational_stiffness_N_m`` (the lateral stiffness with ``z`` and
