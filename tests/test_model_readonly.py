@@ -64,7 +64,10 @@ def _candidates(s: Scenario, key: str) -> list:
             return [[v[0] * 1.1 + 0.01] + v[1:]]      # same length, first entry moved
         return [v[:-1]] if len(v) > 1 else []
     if choices_of(m):
-        return [c for c in choices_of(m) if c != v]
+        # contact.profile = 'train' names the consist's own pair: for case A (new-0.05)
+        # the same pair, not another value
+        return [c for c in choices_of(m) if c != v
+                and not (key == "contact.profile" and c == "train")]
     if tp is bool:
         return [not v]
     if tp is str:
