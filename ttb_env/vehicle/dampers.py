@@ -108,16 +108,17 @@ class HydraulicDamper:
         """``c_0``: the slope below the first knot (N s/m)."""
         return self.force_N[0] / self.velocity_m_s[0]
 
-    def packed(self) -> np.ndarray:
+    def packed(self, count: int = 1) -> np.ndarray:
         """The law and the series stiffness as the compiled step reads them
-        (:data:`N_PAR` values)."""
+        (:data:`N_PAR` values), of ``count`` such dampers on one elongation (``count``
+        times the forces, slopes and stiffness)."""
         out = np.zeros(N_PAR)
         n = len(self.velocity_m_s)
-        out[0] = self.series_stiffness_N_m
+        out[0] = count * self.series_stiffness_N_m
         out[1] = n
-        out[2] = self.end_slope_Ns_m
+        out[2] = count * self.end_slope_Ns_m
         out[3:3 + n] = self.velocity_m_s
-        out[3 + MAX_KNOTS:3 + MAX_KNOTS + n] = self.force_N
+        out[3 + MAX_KNOTS:3 + MAX_KNOTS + n] = count * np.asarray(self.force_N, float)
         return out
 
     def force(self, velocity_m_s) -> np.ndarray:
@@ -173,10 +174,16 @@ def _solve_velocity(p, a, R):
 
 
 @njit(cache=True)
+def low_velocity_slope(p):
+    """``c_0`` (N s/m) of the packed law ``p``: its slope below the first knot."""
+    return p[3 + MAX_KNOTS] / p[3]
+
+
+@njit(cache=True)
 def tangent_at_rest(p, dt):
     """``dF1/ddelta1`` of :func:`maxwell_step` at rest (N/m): ``k_s c_0 / (c_0 + k_s dt/2)``,
     ``2 c_0 / dt`` for a dashpot; the coupling iteration's tangent of the damper's row."""
-    c0 = p[3 + MAX_KNOTS] / p[3]
+    c0 = low_velocity_slope(p)
     ks = p[0]
     if math.isinf(ks):
         return 2.0 * c0 / dt

@@ -19,7 +19,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from .dampers import MAX_KNOTS, N_PAR
+from .dampers import N_PAR
 from .parameters import COACHES, TRAINS, CoachParams
 
 NDOF_BODY = 5
@@ -148,14 +148,10 @@ def build_coach(p: CoachParams) -> CoachModel:
             else ((0.0, d.per_bogie),)
         axis = 0 if d.axis == "x" else 1
         for bogie in (1, 2):
-            for side, n in groups:
+            for side, count in groups:
                 pt = (body_x[bogie], side * d.half_span_m, d.height_m)
                 d_rows.append((rows(bogie, pt) - rows(0, pt))[axis])
-                par = d.packed()
-                par[0] *= n
-                par[2] *= n
-                par[3 + MAX_KNOTS:] *= n
-                d_par.append(par)
+                d_par.append(d.packed(count))
     n = NDOF_COACH
     return CoachModel(p, M, K, C, body_x, body_z, bump, (3, 4, 5, 6),
                       np.full(4, p.static_wheel_load()),

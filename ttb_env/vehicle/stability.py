@@ -43,7 +43,7 @@ from scipy.optimize import brentq
 from ..contact.geometry import ContactTable
 from ..contact.kernel import (ContactForces, WheelsetMotion, contact_law, static_approach,
                               wheel_rail_forces)
-from .dampers import MAX_KNOTS
+from .dampers import low_velocity_slope
 from .model import NDOF_BODY, PITCH, CoachModel
 from .modes import MOTIONS, _body_names
 
@@ -308,7 +308,7 @@ class LinearStability:
         self._kernels = {float(Q0): _Kernel(eq, float(Q0), contact_damping)
                          for Q0 in np.unique(vehicle.static_loads)}
         par = vehicle.damper_par
-        self._c0 = par[:, 3 + MAX_KNOTS] / par[:, 3] if par.size else np.zeros(0)
+        self._c0 = np.array([low_velocity_slope(row) for row in par])
         self._dashpots = np.isinf(par[:, 0])
         m = ~self._dashpots
         # Maxwell dampers linearised at their low-velocity slope: rows, k_s, c_0
